@@ -1,0 +1,39 @@
+# ARAP-GS: drag-based As-Rigid-As-Possible editing of 3D Gaussian Splatting scenes.
+#
+# Builds the C++ engine in native/ and the Python extension module
+# arap_gs._core, which is placed inside the add-on package addon/arap_gs/ so that
+# the same folder serves plain Python (PYTHONPATH=addon) and Blender.
+cmake_minimum_required(VERSION 3.18)
+project(arap_gs VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The module ships in a zip to other machines, so the instruction set is a
+# portable baseline rather than -march=native. x86-64-v3 = AVX2 + FMA.
+set(ARAPGS_ARCH "x86-64-v3" CACHE STRING "Value for -march (empty: compiler default)")
+if(ARAPGS_ARCH)
+  add_compile_options(-march=${ARAPGS_ARCH})
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(ARAPGS_WITH_IMAGES "Build image I/O with OpenImageIO" ON)
+option(ARAPGS_WITH_TORCH "Build the libtorch refinement module" ON)
+option(ARAPGS_BUILD_TESTS "Build the C++ unit tests" ON)
+
+# Where the compiled Python modules go: inside the package, next to __init__.py.
+set(ARAPGS_PACKAGE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/addon/arap_gs" CACHE PATH
+    "Folder the Python extension modules are written to")
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(native)

@@ -1,0 +1,44 @@
+"""Command-line interface: ``python3 -m arap_gs COMMAND ...``.
+
+Each command lives in ``arap_gs/commands/<name>.py`` and provides
+``add_parser(subparsers)`` and ``run(args) -> int``. Bad input (ValueError) is
+reported as one line on stderr with exit status 2; a failed output (OSError)
+with status 1.
+"""
+
+import argparse
+import importlib
+import sys
+
+# Commands in the order `--help` lists them.
+COMMANDS = ["info"]
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(
+        prog="python3 -m arap_gs",
+        description="Drag-based As-Rigid-As-Possible editing of 3D Gaussian Splatting scenes.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMANDS:
+        module = importlib.import_module(f".commands.{name}", __package__)
+        command_parser = module.add_parser(sub)
+        command_parser.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._run(args) or 0)
+    except ValueError as exc:
+        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"arap_gs {args.command}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,50 @@
+"""Loading of the compiled engine ``arap_gs._core``.
+
+Importing this module never fails: when the compiled module is missing or was
+built for another Python, :func:`native_available` is False and
+:func:`native_error` says why and what to do. Code that needs the engine calls
+:func:`core`, which raises :class:`ImportError` with that explanation.
+"""
+
+import sys
+
+_core = None
+_error = None
+
+try:
+    from . import _core  # noqa: F811
+except ImportError as exc:  # pragma: no cover - exercised by the add-on test without the module
+    _error = (
+        f"The ARAP-GS native engine (arap_gs._core) could not be loaded: {exc}. "
+        f"It must be built for Python {sys.version_info.major}.{sys.version_info.minor} "
+        "(run 'bash scripts/build.sh' in the source tree, or install the add-on zip built for this Blender)."
+    )
+
+
+def native_available():
+    """True when the compiled engine is loaded."""
+    return _core is not None
+
+
+def native_error():
+    """Why the compiled engine is not available (None when it is)."""
+    return _error
+
+
+def core():
+    """The compiled module; raises ImportError explaining how to get it."""
+    if _core is None:
+        raise ImportError(_error)
+    return _core
+
+
+if _core is not None:
+    SolverError = _core.SolverError
+    Cancelled = _core.Cancelled
+else:
+
+    class SolverError(RuntimeError):
+        """A deformation solve that cannot proceed."""
+
+    class Cancelled(RuntimeError):
+        """An operation stopped at the caller's request."""

@@ -1,0 +1,101 @@
+"""Gaussian scenes: loading, saving, creating from arrays, summarising.
+
+A :class:`Scene` holds the attributes of a 3DGS scene as the standard PLY stores
+them (before activation). Its array properties are numpy *views* of the engine's
+memory (no copies); assigning to a property copies the new values in::
+
+    means       (N, 3) float32   centres, in the file's own world frame
+    normals     (N, 3) float32   or None when the file has none
+    f_dc        (N, 3) float32   SH band 0, RGB
+    f_rest      (N, 3*M) float32 SH bands 1..deg, channel-major: f_rest[:, c*M + k],
+                                 M = (deg+1)**2 - 1
+    opacity     (N,) float32     logit of opacity
+    log_scales  (N, 3) float32   log standard deviations along the local axes
+    rotations   (N, 4) float32   quaternions (w, x, y, z), as stored (may be un-normalised)
+
+Properties the engine does not interpret are kept verbatim (``extra_names``,
+``extra(name)``) and written back in their place.
+"""
+
+import os
+
+import numpy as np
+
+from .native import core
+
+__all__ = ["Scene", "load_ply", "save_ply", "scene_info", "scene_from_arrays"]
+
+
+def __getattr__(name):
+    if name == "Scene":
+        return core().Scene
+    raise AttributeError(name)
+
+
+def load_ply(path, drop_nonfinite=False, return_info=False):
+    """Reads a standard 3DGS PLY (binary or ASCII).
+
+    Raises ValueError naming the file for anything that is not a readable 3DGS
+    scene. Gaussians with NaN/Inf values are an error unless ``drop_nonfinite``.
+    With ``return_info`` returns ``(scene, info)`` where info has the file
+    ``format`` and the number of ``dropped_nonfinite`` Gaussians.
+    """
+    scene, info = core().read_ply(os.fspath(path), bool(drop_nonfinite))
+    return (scene, info) if return_info else scene
+
+
+def save_ply(scene, path, ascii=False, keep_source_layout=True):
+    """Writes ``scene`` as PLY through a temporary file renamed into place.
+
+    With ``keep_source_layout`` a scene read from a file is written with that
+    file's property order, types and comments (an unchanged scene then gives
+    the same bytes); otherwise, and for scenes made in memory, the standard
+    3DGS layout followed by the extra properties.
+    """
+    core().write_ply(scene, os.fspath(path), bool(ascii), bool(keep_source_layout))
+
+
+def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, normals=None):
+    """Builds a Scene from numpy arrays (shapes as in the module docstring).
+
+    The SH degree follows from ``f_rest``'s width (0, 9, 24 or 45 columns).
+    """
+    means = np.asarray(means, dtype=np.float32)
+    if means.ndim != 2 or means.shape[1] != 3:
+        raise ValueError(f"means: expected an array of shape (N, 3), got {means.shape}")
+    n = means.shape[0]
+    rest_width = 0 if f_rest is None else np.asarray(f_rest).reshape(n, -1).shape[1]
+    degrees = {0: 0, 9: 1, 24: 2, 45: 3}
+    if rest_width not in degrees:
+        raise ValueError(f"f_rest: expected 0, 9, 24 or 45 columns, got {rest_width}")
+    scene = core().Scene(n, degrees[rest_width], normals is not None)
+    scene.means = means
+    scene.f_dc = f_dc
+    scene.opacity = np.asarray(opacity, dtype=np.float32).reshape(n)
+    scene.log_scales = log_scales
+    scene.rotations = rotations
+    if rest_width:
+        scene.f_rest = np.asarray(f_rest, dtype=np.float32).reshape(n, rest_width)
+    if normals is not None:
+        scene.normals = normals
+    return scene
+
+
+def scene_info(scene, path=None):
+    """A JSON-ready summary: count, SH degree, bounds, normals, extra properties."""
+    info = {
+        "count": int(scene.count),
+        "sh_degree": int(scene.sh_degree),
+        "has_normals": bool(scene.has_normals),
+        "extra_properties": list(scene.extra_names),
+        "memory_bytes": int(scene.memory_bytes),
+    }
+    if scene.count:
+        m = scene.means
+        info["bounds"] = {"min": m.min(axis=0).tolist(), "max": m.max(axis=0).tolist()}
+    else:
+        info["bounds"] = None
+    if path is not None:
+        info["path"] = os.fspath(path)
+        info["file_bytes"] = os.path.getsize(path)
+    return info

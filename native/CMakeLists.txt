@@ -1,0 +1,26 @@
+# The C++ engine: one static library per area, one Python module on top.
+# Dependencies point down only: bindings -> areas -> core. Third-party headers
+# stay inside the .cpp files of the area that needs them.
+
+function(arapgs_area name)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(arapgs_${name} STATIC ${_sources})
+  target_include_directories(arapgs_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(arapgs_${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+endfunction()
+
+arapgs_area(core)
+arapgs_area(io)
+target_link_libraries(arapgs_io PUBLIC arapgs_core)
+#arapgs_area(spatial)
+#target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
+#arapgs_area(deform)
+#target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+
+file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+pybind11_add_module(_core MODULE ${_binding_sources})
+target_link_libraries(_core PRIVATE arapgs_io arapgs_core)
+set_target_properties(_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+  LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+  LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")

@@ -1,0 +1,175 @@
+// Scene container and PLY I/O.
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+#include "bindings/bind.hpp"
+#include "bindings/numpy_views.hpp"
+#include "core/gaussian_scene.hpp"
+#include "io/ply_io.hpp"
+#include "io/ply_schema.hpp"
+
+namespace arapgs::py_bind {
+
+namespace {
+
+using Scene = GaussianScene;
+
+// Exposes one float attribute as a (N, width) view, with a copying setter.
+template <Array<float> Scene::*Member>
+void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* name, int width_kind,
+                   const char* doc) {
+  // width_kind: >0 fixed width, 0 scalar per Gaussian, -1 f_rest (3*M)
+  auto width_of = [width_kind](const Scene& s) -> py::ssize_t {
+    if (width_kind == -1) return 3 * s.sh_rest_per_channel();
+    return width_kind;
+  };
+  cls.def_property(
+      name,
+      [width_of](py::object self) -> py::object {
+        Scene& s = self.cast<Scene&>();
+        Array<float>& a = s.*Member;
+        if (Member == &Scene::normals && !s.has_normals) return py::none();
+        const py::ssize_t w = width_of(s);
+        if (w == 0) return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count)});
+        return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count), w});
+      },
+      [width_of, name](Scene& s, CArray<float> values) {
+        if (Member == &Scene::normals && !s.has_normals)
+          throw InputError(std::string(name) + ": this scene has no normals");
+        const py::ssize_t w = width_of(s);
+        check_shape(values, name, s.count, w);
+        std::memcpy((s.*Member).data(), values.data(), sizeof(float) * (s.*Member).size());
+      },
+      doc);
+}
+
+py::dtype numpy_dtype(ScalarType t) { return py::dtype(scalar_numpy_name(t)); }
+
+ScalarType scalar_from_dtype(const py::dtype& d, const std::string& name) {
+  for (ScalarType t : {ScalarType::Int8, ScalarType::UInt8, ScalarType::Int16, ScalarType::UInt16,
+                       ScalarType::Int32, ScalarType::UInt32, ScalarType::Float32, ScalarType::Float64})
+    if (d.is(numpy_dtype(t)) || d.equal(numpy_dtype(t))) return t;
+  throw InputError("extra property '" + name + "': unsupported dtype " + std::string(py::str(static_cast<py::handle>(d))));
+}
+
+ExtraProperty* find_extra(Scene& s, const std::string& name) {
+  for (auto& e : s.extras)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+void bind_extras(py::class_<Scene, std::shared_ptr<Scene>>& cls) {
+  cls.def_property_readonly(
+      "extra_names",
+      [](const Scene& s) {
+        std::vector<std::string> n;
+        for (const auto& e : s.extras) n.push_back(e.name);
+        return n;
+      },
+      "Names of the per-Gaussian properties kept verbatim (in file order).");
+  cls.def(
+      "extra",
+      [](py::object self, const std::string& name) {
+        Scene& s = self.cast<Scene&>();
+        ExtraProperty* e = find_extra(s, name);
+        if (!e) throw InputError("extra property '" + name + "' does not exist");
+        return py::array(numpy_dtype(e->type), {static_cast<py::ssize_t>(s.count)}, {}, e->data.data(), self);
+      },
+      py::arg("name"), "View (N,) of an extra property, in its own dtype.");
+  cls.def(
+      "set_extra",
+      [](Scene& s, const std::string& name, py::array values) {
+        if (standard_slot(name).has_value())
+          throw InputError("set_extra: '" + name + "' is a standard 3DGS property");
+        check_shape(values, ("extra property '" + name + "'").c_str(), s.count, 0);
+        const ScalarType t = scalar_from_dtype(values.dtype(), name);
+        py::array c = py::array::ensure(values, py::array::c_style);
+        ExtraProperty* e = find_extra(s, name);
+        if (!e) {
+          s.extras.push_back(ExtraProperty{name, t, {}});
+          e = &s.extras.back();
+        }
+        e->type = t;
+        e->data.resize(static_cast<size_t>(s.count) * scalar_size(t));
+        std::memcpy(e->data.data(), c.data(), e->data.size());
+      },
+      py::arg("name"), py::arg("values"), "Adds or replaces an extra property (N,).");
+  cls.def(
+      "remove_extra",
+      [](Scene& s, const std::string& name) {
+        for (auto it = s.extras.begin(); it != s.extras.end(); ++it)
+          if (it->name == name) {
+            s.extras.erase(it);
+            return;
+          }
+        throw InputError("extra property '" + name + "' does not exist");
+      },
+      py::arg("name"));
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+  py::class_<Scene, std::shared_ptr<Scene>> cls(m, "Scene", "A 3DGS scene (attributes as stored in PLY).");
+  cls.def(py::init([](int64_t count, int sh_degree, bool has_normals) {
+            auto s = std::make_shared<Scene>();
+            s->allocate(count, sh_degree, has_normals);
+            std::fill(s->means.begin(), s->means.end(), 0.f);
+            std::fill(s->normals.begin(), s->normals.end(), 0.f);
+            std::fill(s->f_dc.begin(), s->f_dc.end(), 0.f);
+            std::fill(s->f_rest.begin(), s->f_rest.end(), 0.f);
+            std::fill(s->opacity.begin(), s->opacity.end(), 0.f);
+            std::fill(s->log_scales.begin(), s->log_scales.end(), 0.f);
+            for (int64_t i = 0; i < count; ++i) {
+              float* q = s->rotations.data() + 4 * i;
+              q[0] = 1.f; q[1] = q[2] = q[3] = 0.f;
+            }
+            return s;
+          }),
+          py::arg("count"), py::arg("sh_degree") = 0, py::arg("has_normals") = false,
+          "An all-zero scene of `count` Gaussians (identity rotations).");
+  cls.def_property_readonly("count", [](const Scene& s) { return s.count; });
+  cls.def("__len__", [](const Scene& s) { return s.count; });
+  cls.def_property_readonly("sh_degree", [](const Scene& s) { return s.sh_degree; });
+  cls.def_property_readonly("has_normals", [](const Scene& s) { return s.has_normals; });
+  cls.def_property_readonly("memory_bytes", &Scene::memory_bytes);
+  def_attribute<&Scene::means>(cls, "means", 3, "(N,3) float32 centres, world frame of the file.");
+  def_attribute<&Scene::normals>(cls, "normals", 3, "(N,3) float32 normals, or None.");
+  def_attribute<&Scene::f_dc>(cls, "f_dc", 3, "(N,3) float32 SH band 0 (RGB).");
+  def_attribute<&Scene::f_rest>(cls, "f_rest", -1,
+                                "(N,3M) float32 SH bands 1..deg, channel-major: [:, c*M + k].");
+  def_attribute<&Scene::opacity>(cls, "opacity", 0, "(N,) float32 opacity logits.");
+  def_attribute<&Scene::log_scales>(cls, "log_scales", 3, "(N,3) float32 log standard deviations.");
+  def_attribute<&Scene::rotations>(cls, "rotations", 4, "(N,4) float32 quaternions w,x,y,z (as stored).");
+  bind_extras(cls);
+  cls.def("copy", [](const Scene& s) { return std::make_shared<Scene>(s); }, "A deep copy.");
+  cls.def_property_readonly("has_source_layout", [](const Scene& s) { return s.layout.valid; });
+  cls.def("forget_source_layout", [](Scene& s) { s.layout = PlyLayout{}; },
+          "Write this scene in the standard layout from now on.");
+
+  m.def(
+      "read_ply",
+      [](const std::string& path, bool drop_nonfinite) {
+        PlyReadInfo info;
+        std::shared_ptr<Scene> s;
+        {
+          py::gil_scoped_release release;
+          s = std::make_shared<Scene>(read_ply(path, PlyReadOptions{drop_nonfinite}, &info));
+        }
+        py::dict d;
+        d["format"] = info.format;
+        d["dropped_nonfinite"] = info.dropped_nonfinite;
+        return py::make_tuple(s, d);
+      },
+      py::arg("path"), py::arg("drop_nonfinite") = false);
+  m.def(
+      "write_ply",
+      [](const Scene& s, const std::string& path, bool ascii, bool keep_source_layout) {
+        py::gil_scoped_release release;
+        write_ply(s, path, PlyWriteOptions{ascii, keep_source_layout});
+      },
+      py::arg("scene"), py::arg("path"), py::arg("ascii") = false, py::arg("keep_source_layout") = true);
+}
+
+}  // namespace arapgs::py_bind

@@ -1,0 +1,15 @@
+// The compiled module arap_gs._core: one bind_<area>() per engine area.
+#include <pybind11/pybind11.h>
+
+#include "bindings/bind.hpp"
+#include "core/errors.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "ARAP-GS native engine (see arap_gs for the documented Python API)";
+  py::register_exception<arapgs::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  py::register_exception<arapgs::Cancelled>(m, "Cancelled", PyExc_RuntimeError);
+  py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
+  arapgs::py_bind::bind_scene(m);
+}

@@ -1,0 +1,340 @@
+// Reading a standard 3DGS PLY into a GaussianScene.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "core/errors.hpp"
+#include "io/mapped_file.hpp"
+#include "io/ply_header.hpp"
+#include "io/ply_io.hpp"
+#include "io/ply_schema.hpp"
+
+namespace arapgs {
+
+namespace {
+
+// Where one file property goes in the scene.
+struct ColumnBinding {
+  std::string name;
+  size_t src_offset = 0;  // bytes into a binary row
+  ScalarType src_type = ScalarType::Float32;
+  uint8_t* dst = nullptr;  // value of Gaussian 0
+  size_t dst_stride = 0;   // bytes between Gaussians
+  bool to_float = false;   // standard property: convert to float32; extra: keep raw
+};
+
+void reject_unsupported_variants(const PlyHeader& h, const std::string& path) {
+  const PlyElementDecl* v = h.find_element("vertex");
+  if (h.find_element("chunk") || (v && v->find("packed_position") >= 0))
+    throw InputError(path + ": compressed PLY (SuperSplat/PlayCanvas 'compressed.ply') is not supported yet; "
+                     "decompress it first, e.g. with @playcanvas/splat-transform");
+  if (!v) throw InputError(path + ": PLY file has no 'vertex' element");
+  for (const auto& e : h.elements)
+    if (e.name != "vertex" && e.count > 0)
+      throw InputError(path + ": PLY element '" + e.name + "' (" + std::to_string(e.count) +
+                       " items) is not part of a Gaussian splat file");
+  if (v->has_list())
+    throw InputError(path + ": vertex element has list properties, which a Gaussian splat file cannot have");
+}
+
+struct VertexSchema {
+  int sh_degree = 0;
+  bool has_normals = false;
+};
+
+// Checks names and types of the vertex properties; finds SH degree and normals.
+VertexSchema classify_properties(const PlyElementDecl& v, const std::string& path) {
+  std::set<std::string> present;
+  std::vector<int> rest_indices;
+  for (const auto& p : v.properties) {
+    auto slot = standard_slot(p.name);
+    if (!slot) continue;
+    if (!scalar_is_float(p.type))
+      throw InputError(path + ": property '" + p.name + "' has type " + scalar_ply_name(p.type) +
+                       "; 3DGS properties must be float or double");
+    present.insert(p.name);
+    if (slot->attribute == Attribute::FRest) rest_indices.push_back(slot->component);
+  }
+  std::vector<std::string> missing;
+  for (const char* n : {"x", "y", "z", "f_dc_0", "f_dc_1", "f_dc_2", "opacity", "scale_0", "scale_1",
+                        "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"})
+    if (!present.count(n)) missing.push_back(n);
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    throw InputError(path + ": not a 3DGS scene: missing required vertex properties " + list);
+  }
+  VertexSchema s;
+  int normals = int(present.count("nx") + present.count("ny") + present.count("nz"));
+  if (normals != 0 && normals != 3)
+    throw InputError(path + ": normals must be all of nx, ny, nz or none");
+  s.has_normals = normals == 3;
+  std::sort(rest_indices.begin(), rest_indices.end());
+  const int k = static_cast<int>(rest_indices.size());
+  int degree = -1;
+  for (int d = 0; d < 4; ++d)
+    if (kRestCountForDegree[d] == k) degree = d;
+  if (degree < 0 || (k > 0 && rest_indices.back() != k - 1))
+    throw InputError(path + ": found " + std::to_string(k) +
+                     " f_rest properties; a 3DGS scene has f_rest_0 .. f_rest_{K-1} with K = 0, 9, 24 or 45");
+  s.sh_degree = degree;
+  return s;
+}
+
+// Allocates the scene and binds every file property to its destination.
+std::vector<ColumnBinding> bind_columns(const PlyElementDecl& v, GaussianScene& scene) {
+  std::vector<ColumnBinding> cols;
+  size_t offset = 0;
+  for (const auto& p : v.properties) {
+    ColumnBinding c;
+    c.name = p.name;
+    c.src_offset = offset;
+    c.src_type = p.type;
+    offset += scalar_size(p.type);
+    if (auto slot = standard_slot(p.name)) {
+      const int width = attribute_width(scene, slot->attribute);
+      c.dst = reinterpret_cast<uint8_t*>(attribute_data(scene, slot->attribute) + slot->component);
+      c.dst_stride = sizeof(float) * static_cast<size_t>(width);
+      c.to_float = true;
+    } else {
+      ExtraProperty e;
+      e.name = p.name;
+      e.type = p.type;
+      e.data.resize(static_cast<size_t>(scene.count) * scalar_size(p.type));
+      scene.extras.push_back(std::move(e));
+      c.dst_stride = scalar_size(p.type);
+    }
+    cols.push_back(c);
+  }
+  // Extras were appended while binding; their buffers are stable only now.
+  size_t extra = 0;
+  for (auto& c : cols)
+    if (!c.to_float) c.dst = scene.extras[extra++].data.data();
+  return cols;
+}
+
+template <class T>
+T load_value(const char* p, bool swap) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  if (swap) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    std::reverse(b, b + sizeof(T));
+    std::memcpy(&v, b, sizeof(T));
+  }
+  return v;
+}
+
+template <class T>
+void decode_column(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c,
+                   bool swap) {
+  const char* src = rows + c.src_offset;
+  for (int64_t i = i0; i < i1; ++i) {
+    T v = load_value<T>(src + static_cast<size_t>(i) * row_bytes, swap);
+    uint8_t* d = c.dst + static_cast<size_t>(i) * c.dst_stride;
+    if (c.to_float) {
+      float f = static_cast<float>(v);
+      std::memcpy(d, &f, sizeof f);
+    } else {
+      std::memcpy(d, &v, sizeof v);
+    }
+  }
+}
+
+void decode_rows(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c,
+                 bool swap) {
+  switch (c.src_type) {
+    case ScalarType::Int8: return decode_column<int8_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt8: return decode_column<uint8_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Int16: return decode_column<int16_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt16: return decode_column<uint16_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Int32: return decode_column<int32_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt32: return decode_column<uint32_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Float32: return decode_column<float>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Float64: return decode_column<double>(rows, row_bytes, i0, i1, c, swap);
+  }
+}
+
+void check_binary_size(const PlyElementDecl& v, size_t available, const std::string& path) {
+  const size_t row = v.row_bytes();
+  const unsigned __int128 need = static_cast<unsigned __int128>(v.count) * row;
+  if (need > available)
+    throw InputError(path + ": file is truncated: the header promises " + std::to_string(v.count) +
+                     " vertices of " + std::to_string(row) + " bytes, but only " + std::to_string(available) +
+                     " bytes follow the header");
+}
+
+// Rows are decoded in blocks that fit in cache: every property of a block,
+// then the next block, so the file is streamed once.
+void decode_binary(const char* rows, const PlyElementDecl& v, const std::vector<ColumnBinding>& cols,
+                   bool swap) {
+  const size_t row_bytes = v.row_bytes();
+  const int64_t block = 2048;
+  const int64_t nblocks = (v.count + block - 1) / block;
+#pragma omp parallel for schedule(static)
+  for (int64_t b = 0; b < nblocks; ++b) {
+    const int64_t i0 = b * block, i1 = std::min(v.count, i0 + block);
+    for (const auto& c : cols) decode_rows(rows, row_bytes, i0, i1, c, swap);
+  }
+}
+
+class AsciiCursor {
+ public:
+  AsciiCursor(const char* b, const char* e, const std::string& path) : p_(b), e_(e), path_(path) {}
+
+  template <class T>
+  T next(int64_t row, const std::string& prop) {
+    while (p_ < e_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\n' || *p_ == '\r')) ++p_;
+    if (p_ == e_)
+      throw InputError(path_ + ": file is truncated: ASCII data ends at vertex " + std::to_string(row) +
+                       ", property '" + prop + "'");
+    const char* start = p_;
+    while (p_ < e_ && !(*p_ == ' ' || *p_ == '\t' || *p_ == '\n' || *p_ == '\r')) ++p_;
+    T v{};
+    auto [ptr, ec] = std::from_chars(start, p_, v);
+    if (ec != std::errc() || ptr != p_) {
+      if (std::is_floating_point<T>::value && parse_special(start, p_, v)) return v;
+      throw InputError(path_ + ": vertex " + std::to_string(row) + ", property '" + prop + "': '" +
+                       std::string(start, std::min<size_t>(p_ - start, 40)) + "' is not a valid number");
+    }
+    return v;
+  }
+
+ private:
+  template <class T>
+  static bool parse_special(const char* b, const char* e, T& v) {
+    std::string s(b, e);
+    std::transform(s.begin(), s.end(), s.begin(), ::tolower);
+    if (s == "nan" || s == "-nan") { v = static_cast<T>(NAN); return true; }
+    if (s == "inf" || s == "infinity") { v = static_cast<T>(INFINITY); return true; }
+    if (s == "-inf" || s == "-infinity") { v = static_cast<T>(-INFINITY); return true; }
+    return false;
+  }
+  const char* p_;
+  const char* e_;
+  const std::string& path_;
+};
+
+template <class T>
+void store_ascii(AsciiCursor& in, int64_t i, const ColumnBinding& c) {
+  using Parse = std::conditional_t<std::is_floating_point<T>::value, T, int64_t>;
+  Parse v = in.next<Parse>(i, c.name);
+  uint8_t* d = c.dst + static_cast<size_t>(i) * c.dst_stride;
+  if (c.to_float) {
+    float f = static_cast<float>(v);
+    std::memcpy(d, &f, sizeof f);
+  } else {
+    T t = static_cast<T>(v);
+    std::memcpy(d, &t, sizeof t);
+  }
+}
+
+void decode_ascii(const char* b, const char* e, const PlyElementDecl& v,
+                  const std::vector<ColumnBinding>& cols, const std::string& path) {
+  AsciiCursor in(b, e, path);
+  for (int64_t i = 0; i < v.count; ++i) {
+    for (const auto& c : cols) {
+      switch (c.src_type) {
+        case ScalarType::Int8: store_ascii<int8_t>(in, i, c); break;
+        case ScalarType::UInt8: store_ascii<uint8_t>(in, i, c); break;
+        case ScalarType::Int16: store_ascii<int16_t>(in, i, c); break;
+        case ScalarType::UInt16: store_ascii<uint16_t>(in, i, c); break;
+        case ScalarType::Int32: store_ascii<int32_t>(in, i, c); break;
+        case ScalarType::UInt32: store_ascii<uint32_t>(in, i, c); break;
+        case ScalarType::Float32: store_ascii<float>(in, i, c); break;
+        case ScalarType::Float64: store_ascii<double>(in, i, c); break;
+      }
+    }
+  }
+}
+
+// Each value needs at least one character and one separator.
+void check_ascii_size(const PlyElementDecl& v, size_t available, const std::string& path) {
+  const unsigned __int128 min_bytes = static_cast<unsigned __int128>(v.count) * v.properties.size() * 2;
+  if (min_bytes > available + 1)
+    throw InputError(path + ": file is truncated: the header promises " + std::to_string(v.count) +
+                     " vertices of " + std::to_string(v.properties.size()) + " values, but only " +
+                     std::to_string(available) + " bytes of ASCII data follow the header");
+}
+
+// Flags Gaussians with NaN/Inf in any standard attribute; fails or drops them.
+void handle_nonfinite(GaussianScene& s, const PlyReadOptions& options, const std::string& path,
+                      PlyReadInfo& info) {
+  const Attribute attrs[] = {Attribute::Means, Attribute::Normals, Attribute::FDc, Attribute::FRest,
+                             Attribute::Opacity, Attribute::LogScales, Attribute::Rotations};
+  const char* names[] = {"positions", "normals", "f_dc", "f_rest", "opacity", "scales", "rotations"};
+  std::vector<uint8_t> bad(static_cast<size_t>(s.count), 0);
+  int64_t bad_by_attr[7] = {0};
+  for (int a = 0; a < 7; ++a) {
+    const int w = attribute_width(s, attrs[a]);
+    if (w == 0 || (attrs[a] == Attribute::Normals && !s.has_normals)) continue;
+    const float* d = attribute_data(s, attrs[a]);
+    int64_t n_bad = 0;
+#pragma omp parallel for schedule(static) reduction(+ : n_bad)
+    for (int64_t i = 0; i < s.count; ++i) {
+      bool ok = true;
+      for (int k = 0; k < w; ++k) ok &= std::isfinite(d[i * w + k]);
+      if (!ok) { bad[i] = 1; ++n_bad; }
+    }
+    bad_by_attr[a] = n_bad;
+  }
+  int64_t total = 0;
+  for (uint8_t b : bad) total += b;
+  if (total == 0) return;
+  if (!options.drop_nonfinite) {
+    std::string where;
+    for (int a = 0; a < 7; ++a)
+      if (bad_by_attr[a]) where += (where.empty() ? "" : ", ") + std::string(names[a]);
+    throw InputError(path + ": " + std::to_string(total) + " of " + std::to_string(s.count) +
+                     " Gaussians have non-finite values (NaN or Inf) in " + where +
+                     "; load with drop_nonfinite=True (CLI: --drop-nonfinite) to drop them");
+  }
+  for (auto& b : bad) b = !b;
+  s.keep_rows(bad);
+  info.dropped_nonfinite = total;
+}
+
+const char* format_name(PlyFormat f) {
+  switch (f) {
+    case PlyFormat::Ascii: return "ascii";
+    case PlyFormat::BinaryLittleEndian: return "binary_little_endian";
+    case PlyFormat::BinaryBigEndian: return "binary_big_endian";
+  }
+  return "?";
+}
+
+}  // namespace
+
+GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, PlyReadInfo* info_out) {
+  MappedFile file(path);
+  const PlyHeader h = parse_ply_header(file.data(), file.size(), path);
+  reject_unsupported_variants(h, path);
+  const PlyElementDecl& v = *h.find_element("vertex");
+  const VertexSchema schema = classify_properties(v, path);
+  // Only the vertex element may hold data (checked above), so it starts right after the header.
+  const size_t available = file.size() - h.data_offset;
+  if (h.format == PlyFormat::Ascii) check_ascii_size(v, available, path);
+  else check_binary_size(v, available, path);
+
+  GaussianScene scene;
+  scene.allocate(v.count, schema.sh_degree, schema.has_normals);
+  const auto cols = bind_columns(v, scene);
+  const char* body = file.data() + h.data_offset;
+  if (h.format == PlyFormat::Ascii) decode_ascii(body, file.data() + file.size(), v, cols, path);
+  else decode_binary(body, v, cols, h.format == PlyFormat::BinaryBigEndian);
+
+  scene.layout.header_lines = h.header_lines;
+  for (const auto& p : v.properties) scene.layout.vertex_properties.push_back({p.name, p.type});
+  scene.layout.valid = true;
+
+  PlyReadInfo info;
+  info.format = format_name(h.format);
+  handle_nonfinite(scene, options, path, info);
+  if (info_out) *info_out = info;
+  return scene;
+}
+
+}  // namespace arapgs
