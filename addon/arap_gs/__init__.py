@@ -32,6 +32,8 @@ _EXPORTS = {
     "load_ply": "scene",
     "save_ply": "scene",
     "scene_info": "scene",
+    "scene_from_arrays": "scene",
+    "Camera": "cameras",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",

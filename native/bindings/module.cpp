@@ -12,4 +12,5 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<arapgs::Cancelled>(m, "Cancelled", PyExc_RuntimeError);
   py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
   arapgs::py_bind::bind_scene(m);
+  arapgs::py_bind::bind_camera(m);
 }
