@@ -6,6 +6,7 @@
 namespace arapgs::py_bind {
 void bind_scene(pybind11::module_& m);
 void bind_camera(pybind11::module_& m);
+void bind_render(pybind11::module_& m);
 void bind_spatial(pybind11::module_& m);
 void bind_deform(pybind11::module_& m);
 }  // namespace arapgs::py_bind
