@@ -28,7 +28,7 @@ Grad2D sum_entries(const RenderWorkspace& ws, int64_t row) {
   Grad2D g;
   const uint64_t b = ws.bins.entry_offset[row], e = ws.bins.entry_offset[row + 1];
   for (uint64_t k = b; k < e; ++k) {
-    const SplatGrad2D& s = ws.entry_grads[ws.bins.entry_position[k]];
+    const SplatGrad2D& s = ws.entry_grads[k];
     g.u += s.mean[0], g.v += s.mean[1];
     g.A += s.conic[0], g.B += s.conic[1], g.C += s.conic[2];
     g.opacity += s.opacity;

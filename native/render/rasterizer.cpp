@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -16,6 +17,17 @@ namespace arapgs {
 namespace {
 
 std::string num(double v) { return std::to_string(v); }
+
+// Seconds since the previous call (or construction).
+struct StageClock {
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    return s;
+  }
+};
 
 void check_options(const Camera& camera, const RenderOptions& o) {
   for (float b : o.background)
@@ -44,7 +56,7 @@ void check_sources(const SplatSource* sources, int count) {
 RenderStats count_stats(const RenderWorkspace& ws) {
   RenderStats st;
   st.gaussians = ws.set.size();
-  for (int64_t r = 0; r < st.gaussians; ++r) st.visible += ws.tiles_touched[r] != 0;
+  st.visible = ws.bins.visible;
   st.tile_entries = ws.bins.entries;
   st.tile_evaluations = ws.bins.entries * uint64_t(raster::kTilePixels);
   return st;
@@ -85,12 +97,17 @@ void render_forward(const SplatSource* sources, int source_count, const Camera& 
   ws.sh_degree_cap = options.max_sh_degree;
   ws.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const int64_t rows = ws.set.size();
+  StageClock clock;
   ws.splats.resize(rows);
   ws.tiles_touched.resize(rows);
   project_splats(ws.set, ws.camera, ws.grid, ws.sh_degree_cap, ws.threads, ws.splats.data(), ws.tiles_touched.data());
+  const double project_s = clock.lap();
   bin_splats(ws.splats.data(), ws.tiles_touched.data(), rows, ws.grid, ws.threads, ws.bins);
   ws.stats = count_stats(ws);
+  ws.stats.project_s = project_s;
+  ws.stats.bin_s = clock.lap();
   blend_forward(ws, out);
+  ws.stats.blend_s = clock.lap();
   ws.has_forward = true;
 }
 
@@ -115,8 +132,11 @@ void render_backward(RenderWorkspace& ws, const float* v_rgb, const float* v_alp
   if (grads_count != int(ws.set.sources.size()) || (grads_count > 0 && !grads))
     throw InputError("grads: expected one SplatGradients per source (" + std::to_string(ws.set.sources.size()) +
                      "), got " + std::to_string(grads_count));
+  StageClock clock;
   blend_backward(ws, v_rgb, v_alpha);
+  ws.stats.blend_backward_s = clock.lap();
   project_backward(ws, grads);
+  ws.stats.project_backward_s = clock.lap();
 }
 
 }  // namespace arapgs

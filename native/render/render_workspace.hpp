@@ -39,6 +39,9 @@ struct RenderStats {
   uint64_t evaluations = 0;        // pixel-splat evaluations the compositing loop performed (forward)
   uint64_t tile_evaluations = 0;   // what evaluating every pixel of each binned tile would be (graphdeco)
   uint64_t backward_evaluations = 0;  // pixel-splat evaluations of the last backward pass
+  // Wall-clock seconds of each stage of the last passes.
+  double project_s = 0, bin_s = 0, blend_s = 0;              // forward
+  double blend_backward_s = 0, project_backward_s = 0;       // backward
 };
 
 struct RenderWorkspace {
@@ -58,7 +61,7 @@ struct RenderWorkspace {
   RenderStats stats;
 
   // Backward scratch.
-  Array<SplatGrad2D> entry_grads;  // (entries,) per splat-tile pair, at its tile_splats position
+  Array<SplatGrad2D> entry_grads;  // (entries,) per splat-tile pair, at its entry_slot
 };
 
 }  // namespace arapgs

@@ -9,18 +9,58 @@ namespace arapgs {
 
 namespace {
 
-void count_entries(const uint32_t* tiles_touched, int64_t rows, TileBins& bins) {
+// entry_offset (prefix sums of tiles_touched), the visible rows in row order, and their depth keys.
+void collect_visible(const ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, TileBins& bins) {
   bins.entry_offset.resize(size_t(rows) + 1);
+  bins.depth_order.resize(rows);
+  bins.sort_keys.resize(rows);
   uint64_t total = 0;
+  int64_t visible = 0;
   for (int64_t r = 0; r < rows; ++r) {
     bins.entry_offset[r] = total;
     total += tiles_touched[r];
+    if (!tiles_touched[r]) continue;
+    uint32_t bits;
+    std::memcpy(&bits, &splats[r].depth, sizeof bits);  // depth > 0: the bit pattern orders like the value
+    bins.depth_order[visible] = uint32_t(r);
+    bins.sort_keys[visible] = bits;
+    ++visible;
   }
   bins.entry_offset[rows] = total;
   if (total >= (uint64_t(1) << 32))
     throw InputError("render: " + std::to_string(total) +
                      " splat-tile pairs exceed the 2^32 limit; render a smaller rect or fewer Gaussians");
   bins.entries = total;
+  bins.visible = visible;
+}
+
+// Stable LSD radix sort of depth_order by sort_keys (11 + 11 + 10 bits): ties keep row order.
+void sort_by_depth(TileBins& bins) {
+  const size_t n = size_t(bins.visible);
+  bins.sort_keys_swap.resize(n);
+  bins.sort_rows_swap.resize(n);
+  uint32_t *keys = bins.sort_keys.data(), *rows = bins.depth_order.data();
+  uint32_t *keys2 = bins.sort_keys_swap.data(), *rows2 = bins.sort_rows_swap.data();
+  constexpr int kShift[3] = {0, 11, 22};
+  for (int pass = 0; pass < 3; ++pass) {
+    uint32_t count[2048] = {};
+    const int shift = kShift[pass];
+    for (size_t i = 0; i < n; ++i) ++count[(keys[i] >> shift) & 2047];
+    uint32_t sum = 0;
+    for (uint32_t& c : count) {
+      const uint32_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const uint32_t pos = count[(keys[i] >> shift) & 2047]++;
+      keys2[pos] = keys[i];
+      rows2[pos] = rows[i];
+    }
+    std::swap(keys, keys2);
+    std::swap(rows, rows2);
+  }
+  if (rows != bins.depth_order.data()) std::memcpy(bins.depth_order.data(), rows, n * sizeof(uint32_t));
 }
 
 template <class Visit>
@@ -30,70 +70,43 @@ void for_each_tile(const ProjectedSplat& s, const TileGrid& grid, Visit&& visit)
     for (int tx = s.tile_x0; tx < s.tile_x1; ++tx) visit(local_tile(grid, tx, ty), k++);
 }
 
-void count_per_tile(const ProjectedSplat* splats, const uint32_t* touched, int64_t rows, const TileGrid& grid,
-                    int threads, TileBins& bins) {
+// Splits depth_order into `chunks` contiguous pieces; piece c is [chunk_begin(c), chunk_begin(c + 1)).
+int64_t chunk_begin(const TileBins& bins, int c, int chunks) { return bins.visible * c / chunks; }
+
+// Counting sort by tile, keeping depth order: counts per (chunk, tile), then each chunk's write cursor.
+void count_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, int threads, TileBins& bins) {
   const int tiles = grid.count();
-  bins.tile_cursor.resize(tiles);
-  std::fill(bins.tile_cursor.begin(), bins.tile_cursor.end(), 0u);
-  uint32_t* counts = bins.tile_cursor.data();
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
-  for (int64_t r = 0; r < rows; ++r) {
-    if (!touched[r]) continue;
-    for_each_tile(splats[r], grid, [counts](int t, int) {
-#pragma omp atomic
-      counts[t] += 1;
-    });
+  bins.chunk_cursor.resize(size_t(chunks) * tiles);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) {
+    uint32_t* count = bins.chunk_cursor.data() + size_t(c) * tiles;
+    std::fill(count, count + tiles, 0u);
+    for (int64_t i = chunk_begin(bins, c, chunks); i < chunk_begin(bins, c + 1, chunks); ++i)
+      for_each_tile(splats[bins.depth_order[i]], grid, [count](int t, int) { ++count[t]; });
   }
   bins.tile_start.resize(size_t(tiles) + 1);
   uint32_t start = 0;
   for (int t = 0; t < tiles; ++t) {
     bins.tile_start[t] = start;
-    start += counts[t];
-    counts[t] = bins.tile_start[t];  // becomes the fill cursor
+    for (int c = 0; c < chunks; ++c) {
+      uint32_t& n = bins.chunk_cursor[size_t(c) * tiles + t];
+      const uint32_t here = n;
+      n = start;  // becomes chunk c's write cursor in tile t
+      start += here;
+    }
   }
   bins.tile_start[tiles] = start;
 }
 
-uint64_t depth_key(float depth, int64_t row) {
-  uint32_t bits;
-  std::memcpy(&bits, &depth, sizeof bits);  // depth > 0: the bit pattern orders like the value
-  return (uint64_t(bits) << 32) | uint64_t(row);
-}
-
-void fill_keys(const ProjectedSplat* splats, const uint32_t* touched, int64_t rows, const TileGrid& grid,
-               int threads, TileBins& bins) {
-  bins.keys.resize(bins.entries);
-  uint32_t* cursor = bins.tile_cursor.data();
-  uint64_t* keys = bins.keys.data();
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096)
-  for (int64_t r = 0; r < rows; ++r) {
-    if (!touched[r]) continue;
-    const uint64_t key = depth_key(splats[r].depth, r);
-    for_each_tile(splats[r], grid, [cursor, keys, key](int t, int) {
-      uint32_t pos;
-#pragma omp atomic capture
-      pos = cursor[t]++;
-      keys[pos] = key;
-    });
-  }
-}
-
-// Sorts each tile's keys, then writes the sorted rows and the entry -> position map.
-void sort_tiles(const ProjectedSplat* splats, const TileGrid& grid, int threads, TileBins& bins) {
-  bins.tile_splats.resize(bins.entries);
-  bins.entry_position.resize(bins.entries);
+void fill_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, int threads, TileBins& bins) {
   const int tiles = grid.count();
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-  for (int t = 0; t < tiles; ++t) {
-    const uint32_t b = bins.begin(t), e = bins.end(t);
-    std::sort(bins.keys.begin() + b, bins.keys.begin() + e);
-    const int tx = grid.tx0 + t % grid.columns(), ty = grid.ty0 + t / grid.columns();
-    for (uint32_t p = b; p < e; ++p) {
-      const uint32_t r = uint32_t(bins.keys[p]);
-      bins.tile_splats[p] = r;
-      const ProjectedSplat& s = splats[r];
-      const int k = (ty - s.tile_y0) * (s.tile_x1 - s.tile_x0) + (tx - s.tile_x0);
-      bins.entry_position[bins.entry_offset[r] + k] = p;
+  bins.tile_splats.resize(bins.entries);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) {
+    uint32_t* cursor = bins.chunk_cursor.data() + size_t(c) * tiles;
+    for (int64_t i = chunk_begin(bins, c, chunks); i < chunk_begin(bins, c + 1, chunks); ++i) {
+      const uint32_t r = bins.depth_order[i];
+      for_each_tile(splats[r], grid, [&](int t, int) { bins.tile_splats[cursor[t]++] = r; });
     }
   }
 }
@@ -103,10 +116,11 @@ void sort_tiles(const ProjectedSplat* splats, const TileGrid& grid, int threads,
 void bin_splats(const ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, const TileGrid& grid,
                 int threads, TileBins& bins) {
   bins.rows = rows;
-  count_entries(tiles_touched, rows, bins);
-  count_per_tile(splats, tiles_touched, rows, grid, threads, bins);
-  fill_keys(splats, tiles_touched, rows, grid, threads, bins);
-  sort_tiles(splats, grid, threads, bins);
+  collect_visible(splats, tiles_touched, rows, bins);
+  sort_by_depth(bins);
+  const int chunks = std::max(1, std::min<int>(threads, int(bins.visible / 4096) + 1));
+  count_tiles(splats, grid, chunks, threads, bins);
+  fill_tiles(splats, grid, chunks, threads, bins);
 }
 
 }  // namespace arapgs
