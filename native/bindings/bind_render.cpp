@@ -105,6 +105,13 @@ struct PyRenderer {
     d["tile_evaluations"] = ws.stats.tile_evaluations;
     d["backward_evaluations"] = ws.stats.backward_evaluations;
     d["threads"] = ws.threads;
+    py::dict t;
+    t["project"] = ws.stats.project_s;
+    t["bin"] = ws.stats.bin_s;
+    t["blend"] = ws.stats.blend_s;
+    t["blend_backward"] = ws.stats.blend_backward_s;
+    t["project_backward"] = ws.stats.project_backward_s;
+    d["seconds"] = t;
     return d;
   }
 };
