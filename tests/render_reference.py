@@ -11,6 +11,7 @@ means (N,3), log_scales (N,3), rotations (N,4) wxyz, opacity (N,) logits, f_dc (
 f_rest (N,3M) channel-major, sh_degree.
 """
 
+import os
 import struct
 import zlib
 from dataclasses import dataclass
@@ -265,5 +266,7 @@ def write_png(path, rgb):
 
     png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
     png += chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
-    with open(path, "wb") as f:
+    tmp = f"{path}.tmp"
+    with open(tmp, "wb") as f:
         f.write(png)
+    os.replace(tmp, path)

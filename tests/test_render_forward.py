@@ -77,7 +77,7 @@ def test_sh_degree_cap_matches_reference():
 
 REAL_FILES = [
     ("fruit_drops/fruit_drops_minimal.ply", (0, -1, 0)),
-    ("playbot/playbot_lod5.ply", (0, 1, 0)),
+    ("playbot/playbot_lod5.ply", (0, -1, 0)),  # y-down despite PROVENANCE.md (see test_render_images.py)
     ("lod_tiles/lod5_tile_0.ply", (0, -1, 0)),
     ("lod_tiles/lod4_tile_0.ply", (0, -1, 0)),
 ]
