@@ -12,14 +12,14 @@ endfunction()
 arapgs_area(core)
 arapgs_area(io)
 target_link_libraries(arapgs_io PUBLIC arapgs_core)
-#arapgs_area(spatial)
-#target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
-#arapgs_area(deform)
-#target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(spatial)
+target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
+arapgs_area(deform)
+target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_io arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_io arapgs_spatial arapgs_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"

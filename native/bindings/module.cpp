@@ -13,4 +13,6 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
   arapgs::py_bind::bind_scene(m);
   arapgs::py_bind::bind_camera(m);
+  arapgs::py_bind::bind_spatial(m);
+  arapgs::py_bind::bind_deform(m);
 }

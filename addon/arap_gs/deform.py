@@ -1,0 +1,161 @@
+"""Deformation: the ARAP edit of a scene, one-shot or interactive.
+
+An edit is a *recipe* (a dict, or a JSON file; see docs/recipes.md). All
+positions, radii and translations in it are in the scene's own frame (the
+PLY's axes). A drag handle moves every node within ``radius`` of ``center`` by
+``p -> center + translate + R @ diag(scale) @ (p - center)``; anchors keep their
+nodes fixed.
+
+One-shot::
+
+    edited, report = arap_gs.deform(scene, recipe)
+
+Interactive (precompute once, re-solve on every drag, reusing the factorisation
+while the handles' kind, centre and radius stay the same)::
+
+    d = arap_gs.Deformer(scene, recipe)
+    d.solve()                       # the recipe's handles
+    out = scene.copy(); d.apply(out)
+    d.solve(new_handles)            # moved handles
+    d.apply(out, positions_only=True)
+"""
+
+import json
+import os
+
+import numpy as np
+
+from .native import core
+
+__all__ = ["deform", "Deformer", "load_recipe", "validate_recipe", "transform_scene", "rotate_sh", "knn",
+           "ArapSolver"]
+
+
+def _recipe_json(recipe, source="recipe"):
+    if isinstance(recipe, (str, os.PathLike)):
+        recipe = load_recipe(recipe)
+    if not isinstance(recipe, dict):
+        raise ValueError(f"{source}: expected a dict or a path to a JSON file, got {type(recipe).__name__}")
+    try:
+        return json.dumps(recipe, allow_nan=False, default=_numpy_to_json)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{source}: cannot be written as JSON ({exc})") from None
+
+
+def _numpy_to_json(value):
+    # numpy scalars and arrays are accepted wherever the recipe wants numbers
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
+
+
+def load_recipe(path):
+    """Reads a recipe JSON file, validates it and returns it with defaults filled in."""
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read recipe ({exc.strerror})") from None
+    return json.loads(core().normalize_recipe(text, path))
+
+
+def validate_recipe(recipe):
+    """Checks a recipe dict; returns it with every field spelled out (rotations as quaternions).
+
+    Raises ValueError naming the offending key, e.g. ``recipe.handles[1].radius: must be >= 0``.
+    """
+    return json.loads(core().normalize_recipe(_recipe_json(recipe), "recipe"))
+
+
+class Deformer:
+    """An edit of ``scene`` prepared for repeated solves (see the module docstring).
+
+    Attributes after a solve (n nodes, N Gaussians, all in the scene frame):
+      node_indices (n,) int64      scene index of each ARAP node
+      node_rest (n, 3) float64     node rest positions
+      node_positions (n, 3)        deformed node positions
+      node_rotations (n, 3, 3)     per-node rotations R_i
+      region_indices (m,) int64    Gaussians inside the edit region
+      displacement() (N,) float32  |p' - p| after the last full apply
+    """
+
+    def __init__(self, scene, recipe, progress=None):
+        self.scene = scene
+        self._native = core().Deformer(scene, _recipe_json(recipe), progress)
+        self.last_solve = None
+
+    def solve(self, handles=None):
+        """Solves for ``handles`` (a list of handle dicts; default the recipe's). Returns the solve's report."""
+        handles_json = None if handles is None else _recipe_json({"handles": list(handles)}, "handles")
+        if handles_json is not None:
+            handles_json = json.dumps(json.loads(handles_json)["handles"])
+        self.last_solve = json.loads(self._native.solve(handles_json))
+        return self.last_solve
+
+    def apply(self, out, positions_only=False):
+        """Writes the deformed means, rotations, log-scales and SH into ``out`` (a Scene like the rest scene).
+
+        Gaussians outside the region get the rest values; f_dc, opacity, normals and extras are
+        not touched, so ``out`` normally starts as ``scene.copy()``.
+        """
+        self._native.apply(out, bool(positions_only))
+
+    def report(self):
+        """Everything measured so far: parameters, timings, energies, counts, warnings."""
+        return json.loads(self._native.report())
+
+    def displacement(self):
+        return self._native.displacement
+
+    node_indices = property(lambda self: self._native.node_indices)
+    region_indices = property(lambda self: self._native.region_indices)
+    node_rest = property(lambda self: self._native.node_rest)
+    node_positions = property(lambda self: self._native.node_positions)
+    node_rotations = property(lambda self: self._native.node_rotations)
+
+
+def deform(scene, recipe, out=None, progress=None):
+    """Applies a recipe to ``scene``; returns ``(edited_scene, report)``.
+
+    ``out`` is the scene to write into (``scene`` itself edits in place); by default a copy.
+    ``progress(stage, fraction)`` is called at each stage and ARAP iteration; returning
+    True cancels with ``arap_gs.Cancelled`` (``scene`` and ``out`` are then unchanged).
+    """
+    d = Deformer(scene, recipe, progress)
+    d.solve()
+    if out is None:
+        out = scene.copy()
+    d.apply(out)
+    return out, d.report()
+
+
+def transform_scene(scene, matrix):
+    """Applies a 4x4 affine matrix to ``scene`` in place: positions, quaternions, log-scales, SH.
+
+    A rotation (with uniform scale) rotates quaternions and SH exactly; any other
+    (non-mirroring) linear part transforms covariances.
+    """
+    core().transform_scene(scene, np.asarray(matrix, dtype=np.float64).reshape(4, 4))
+    return scene
+
+
+def rotate_sh(coeffs, R):
+    """SH bands 1..3 rotated so that colour'(R d) = colour(d).
+
+    coeffs: (N, 3M) float32 channel-major (M = 3, 8 or 15); R: (3, 3) or (N, 3, 3). Returns a new array.
+    """
+    return core().rotate_sh(coeffs, R)
+
+
+def knn(points, queries, k):
+    """(indices (M, k) int32, squared distances (M, k) float32) of the k nearest points of each query."""
+    return core().knn(points, queries, int(k))
+
+
+def __getattr__(name):
+    if name == "ArapSolver":
+        return core().ArapSolver
+    raise AttributeError(name)

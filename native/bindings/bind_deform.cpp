@@ -1,0 +1,221 @@
+// Deformation: the Deformer, the ARAP solver on explicit graphs, SH rotation, scene transforms, recipes.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+#include "bindings/bind.hpp"
+#include "bindings/numpy_views.hpp"
+#include "deform/arap_solver.hpp"
+#include "deform/deformer.hpp"
+#include "deform/recipe.hpp"
+#include "deform/scene_transform.hpp"
+#include "deform/sh_rotation.hpp"
+
+namespace arapgs::py_bind {
+
+namespace {
+
+Vec3List to_vec3_list(const CArray<double>& a, const char* name) {
+  check_shape(a, name, -1, 3);
+  Vec3List out(static_cast<size_t>(a.shape(0)));
+  std::memcpy(out.data(), a.data(), out.size() * sizeof(Eigen::Vector3d));
+  return out;
+}
+
+py::array_t<double> from_vec3_list(const Vec3List& v) {
+  py::array_t<double> a({py::ssize_t(v.size()), py::ssize_t(3)});
+  std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(Eigen::Vector3d));
+  return a;
+}
+
+py::array_t<double> from_matrices(const std::vector<Eigen::Matrix3d>& R) {
+  py::array_t<double> a({py::ssize_t(R.size()), py::ssize_t(3), py::ssize_t(3)});
+  auto out = a.mutable_unchecked<3>();
+  for (size_t i = 0; i < R.size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out(i, r, c) = R[i](r, c);
+  return a;
+}
+
+ProgressCallback wrap_progress(py::object fn) {
+  if (fn.is_none()) return {};
+  return [fn](const std::string& stage, double fraction) {
+    py::gil_scoped_acquire gil;
+    return py::bool_(fn(stage, fraction)).cast<bool>();
+  };
+}
+
+py::dict stats_to_dict(const ArapSolveStats& s) {
+  py::dict d;
+  d["initial_energy"] = s.initial_energy;
+  d["energy"] = s.energy;
+  d["iterations"] = s.iterations;
+  d["converged"] = s.converged;
+  d["seconds"] = s.seconds;
+  return d;
+}
+
+RotationFit rotation_fit_from(const std::string& s) {
+  if (s == "svd") return RotationFit::Svd;
+  if (s == "iterative") return RotationFit::Iterative;
+  throw InputError("rotation_fit must be 'svd' or 'iterative', got '" + s + "'");
+}
+
+ArapStart start_from(const std::string& s) {
+  if (s == "rest") return ArapStart::Rest;
+  if (s == "harmonic") return ArapStart::Harmonic;
+  if (s == "previous") return ArapStart::Current;
+  throw InputError("start must be 'rest', 'harmonic' or 'previous', got '" + s + "'");
+}
+
+void bind_arap_solver(py::module_& m) {
+  py::class_<ArapSolver>(m, "ArapSolver", "ARAP on an explicit weighted graph (positions in double).")
+      .def(py::init([](CArray<double> rest, CArray<int64_t> edges, CArray<double> weights) {
+             Vec3List r = to_vec3_list(rest, "rest");
+             check_shape(edges, "edges", -1, 2);
+             check_shape(weights, "weights", edges.shape(0), 0);
+             std::vector<std::array<int, 2>> e(static_cast<size_t>(edges.shape(0)));
+             auto ev = edges.unchecked<2>();
+             for (size_t i = 0; i < e.size(); ++i) e[i] = {int(ev(i, 0)), int(ev(i, 1))};
+             std::vector<double> w(weights.data(), weights.data() + weights.shape(0));
+             const int n = static_cast<int>(r.size());
+             return std::make_unique<ArapSolver>(std::move(r), graph_from_edges(n, e, w));
+           }),
+           py::arg("rest"), py::arg("edges"), py::arg("weights"))
+      .def_static(
+          "knn_graph",
+          [](CArray<double> rest, int k, const std::string& weights) {
+            Vec3List r = to_vec3_list(rest, "rest");
+            if (weights != "uniform" && weights != "gaussian")
+              throw InputError("weights must be 'uniform' or 'gaussian', got '" + weights + "'");
+            NodeGraph g = build_knn_graph(r, k, weights == "uniform" ? EdgeWeights::Uniform : EdgeWeights::Gaussian);
+            return std::make_unique<ArapSolver>(std::move(r), std::move(g));
+          },
+          py::arg("rest"), py::arg("k") = 32, py::arg("weights") = "gaussian")
+      .def_property_readonly("node_count", &ArapSolver::node_count)
+      .def_property_readonly("edges", [](const ArapSolver& s) {
+        const NodeGraph& g = s.graph();
+        std::vector<std::array<int, 2>> e;
+        std::vector<double> w;
+        for (int i = 0; i < g.node_count; ++i)
+          for (int k = g.offsets[i]; k < g.offsets[i + 1]; ++k)
+            if (g.neighbors[k] > i) {
+              e.push_back({i, g.neighbors[k]});
+              w.push_back(g.weights[k]);
+            }
+        return py::make_tuple(py::cast(e), py::cast(w));
+      }, "(edges as list of (i, j) with i < j, weights)")
+      .def("set_fixed", [](ArapSolver& s, std::vector<int> nodes) {
+             py::gil_scoped_release release;
+             return s.set_fixed(nodes);
+           }, py::arg("nodes"), "Fixes these nodes; returns True when it (re)factorised.")
+      .def("solve",
+           [](ArapSolver& s, CArray<double> targets, int iterations, double tolerance, const std::string& fit,
+              const std::string& start) {
+             Vec3List t = to_vec3_list(targets, "targets");
+             ArapOptions o;
+             o.max_iterations = iterations;
+             o.tolerance = tolerance;
+             o.rotation_fit = rotation_fit_from(fit);
+             const ArapStart st = start_from(start);
+             ArapSolveStats stats;
+             {
+               py::gil_scoped_release release;
+               stats = s.solve(t, o, st);
+             }
+             return stats_to_dict(stats);
+           },
+           py::arg("targets"), py::arg("iterations") = 16, py::arg("tolerance") = 1e-4,
+           py::arg("rotation_fit") = "iterative", py::arg("start") = "harmonic")
+      .def_property_readonly("positions", [](const ArapSolver& s) { return from_vec3_list(s.positions()); })
+      .def_property_readonly("rotations", [](const ArapSolver& s) { return from_matrices(s.rotations()); })
+      .def("energy", &ArapSolver::energy, "E at the current positions and rotations")
+      .def("energy_of", [](const ArapSolver& s, CArray<double> p) { return s.energy_of(to_vec3_list(p, "positions")); },
+           py::arg("positions"), "E of given positions with optimal rotations");
+}
+
+void bind_deformer(py::module_& m) {
+  py::class_<Deformer>(m, "Deformer")
+      .def(py::init([](std::shared_ptr<GaussianScene> scene, const std::string& recipe_json, py::object progress) {
+             EditRecipe r = parse_recipe(recipe_json);
+             ProgressCallback cb = wrap_progress(progress);
+             py::gil_scoped_release release;
+             return std::make_unique<Deformer>(scene, std::move(r), std::move(cb));
+           }),
+           py::arg("scene"), py::arg("recipe_json"), py::arg("progress") = py::none())
+      .def("solve",
+           [](Deformer& d, py::object handles_json) {
+             std::vector<Handle> hs = handles_json.is_none() ? d.recipe().handles
+                                                             : parse_handles(handles_json.cast<std::string>());
+             py::gil_scoped_release release;
+             return d.solve(hs);
+           },
+           py::arg("handles_json") = py::none())
+      .def("apply",
+           [](Deformer& d, GaussianScene& out, bool positions_only) {
+             py::gil_scoped_release release;
+             d.apply(out, positions_only);
+           },
+           py::arg("out"), py::arg("positions_only") = false)
+      .def("report", &Deformer::report)
+      .def_property_readonly("node_indices", [](const Deformer& d) {
+        return py::array_t<int64_t>(py::ssize_t(d.node_indices().size()), d.node_indices().data());
+      })
+      .def_property_readonly("region_indices", [](const Deformer& d) {
+        return py::array_t<int64_t>(py::ssize_t(d.region_indices().size()), d.region_indices().data());
+      })
+      .def_property_readonly("node_rest", [](const Deformer& d) { return from_vec3_list(d.node_rest()); })
+      .def_property_readonly("node_positions", [](const Deformer& d) { return from_vec3_list(d.node_positions()); })
+      .def_property_readonly("node_rotations", [](const Deformer& d) { return from_matrices(d.node_rotations()); })
+      .def_property_readonly("displacement", [](const Deformer& d) {
+        return py::array_t<float>(py::ssize_t(d.displacement().size()), d.displacement().data());
+      });
+}
+
+}  // namespace
+
+void bind_deform(py::module_& m) {
+  bind_arap_solver(m);
+  bind_deformer(m);
+  m.def("normalize_recipe", [](const std::string& json_text, const std::string& source) {
+    return recipe_to_json(parse_recipe(json_text, source));
+  }, py::arg("recipe_json"), py::arg("source") = "recipe", "Validates a recipe; returns it with every field spelled out.");
+  m.def(
+      "rotate_sh",
+      [](CArray<float> coeffs, CArray<double> R) {
+        check_shape(coeffs, "coeffs", -1, coeffs.ndim() == 2 ? coeffs.shape(1) : 0);
+        const py::ssize_t n = coeffs.shape(0), w = coeffs.shape(1);
+        if (w != 9 && w != 24 && w != 45)
+          throw InputError("coeffs: expected 9, 24 or 45 columns (SH degree 1-3, channel-major), got " + std::to_string(w));
+        const bool per_row = R.ndim() == 3;
+        if (!(R.ndim() == 2 && R.shape(0) == 3 && R.shape(1) == 3) &&
+            !(per_row && R.shape(0) == n && R.shape(1) == 3 && R.shape(2) == 3))
+          throw InputError("R: expected a (3,3) rotation or (N,3,3) rotations, got " + shape_string(R));
+        py::array_t<float> out({n, w});
+        std::memcpy(out.mutable_data(), coeffs.data(), sizeof(float) * n * w);
+        float* o = out.mutable_data();
+        const double* r = R.data();
+        {
+          py::gil_scoped_release release;
+#pragma omp parallel for schedule(static)
+          for (py::ssize_t i = 0; i < n; ++i) {
+            const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ri(r + (per_row ? 9 * i : 0));
+            rotate_sh(Ri, static_cast<int>(w / 3), o + i * w);
+          }
+        }
+        return out;
+      },
+      py::arg("coeffs"), py::arg("R"),
+      "Rotates SH bands 1..3 (N, 3M channel-major) so that colour'(R d) = colour(d).");
+  m.def(
+      "transform_scene",
+      [](GaussianScene& s, const Eigen::Matrix4d& M) {
+        py::gil_scoped_release release;
+        transform_scene(s, M);
+      },
+      py::arg("scene"), py::arg("matrix"), "Applies a 4x4 affine transform in place (positions, rotations, scales, SH).");
+}
+
+}  // namespace arapgs::py_bind

@@ -1,0 +1,132 @@
+#include "deform/interpolation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/errors.hpp"
+#include "deform/gaussian_transform.hpp"
+#include "spatial/knn.hpp"
+
+namespace arapgs {
+
+namespace {
+
+// Weights from the distances (ascending) to the k+1 nearest nodes (or fewer).
+void node_weights(const float* dist2, int available, int k, InterpolationMode mode, double temperature, float* w) {
+  double sum = 0;
+  double tmp[64];
+  if (mode == InterpolationMode::Paper) {
+    const double d0 = std::sqrt(double(dist2[0]));
+    for (int j = 0; j < k; ++j) sum += tmp[j] = std::exp(-(std::sqrt(double(dist2[j])) - d0) / temperature);
+  } else {
+    // d_max: the (k+1)-th neighbour, or just beyond the farthest when there are no more nodes.
+    const double dmax = available > k ? std::sqrt(double(dist2[k])) : 1.0001 * std::sqrt(double(dist2[k - 1])) + 1e-30;
+    for (int j = 0; j < k; ++j) {
+      const double t = std::max(0.0, 1.0 - std::sqrt(double(dist2[j])) / dmax);
+      sum += tmp[j] = t * t;
+    }
+  }
+  for (int j = 0; j < k; ++j) w[j] = static_cast<float>(sum > 0 ? tmp[j] / sum : 1.0 / k);
+}
+
+Eigen::Vector3d load3(const float* p) { return Eigen::Vector3d(p[0], p[1], p[2]); }
+
+// Sign-aligned, normalised blend of node quaternions (aligned to the heaviest node).
+Eigen::Quaterniond blend_quaternions(const std::vector<NodeMotion>& nodes, const int32_t* idx, const float* w, int k) {
+  int ref = 0;
+  for (int j = 1; j < k; ++j)
+    if (w[j] > w[ref]) ref = j;
+  const Eigen::Vector4d qref = nodes[idx[ref]].quaternion.coeffs();
+  Eigen::Vector4d acc = Eigen::Vector4d::Zero();
+  for (int j = 0; j < k; ++j) {
+    const Eigen::Vector4d q = nodes[idx[j]].quaternion.coeffs();
+    acc += (q.dot(qref) < 0 ? -double(w[j]) : double(w[j])) * q;
+  }
+  Eigen::Quaterniond out;
+  out.coeffs() = acc;
+  const double n = acc.norm();
+  if (!(n > 1e-12)) return nodes[idx[ref]].quaternion;
+  out.coeffs() /= n;
+  return out;
+}
+
+}  // namespace
+
+GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> gaussians, const KnnIndex& node_index,
+                               const Vec3List& node_rest, int k, InterpolationMode mode, double temperature) {
+  const int n_nodes = static_cast<int>(node_rest.size());
+  if (k < 1 || k > 64) throw InputError("k_interp must be in 1..64, got " + std::to_string(k));
+  if (mode == InterpolationMode::Paper && !(temperature > 0))
+    throw InputError("temperature must be > 0, got " + std::to_string(temperature));
+  GaussianBinding b;
+  b.k = std::min(k, n_nodes);
+  b.gaussians = std::move(gaussians);
+  const int64_t m = static_cast<int64_t>(b.gaussians.size());
+  const int q = std::min(b.k + 1, n_nodes);
+  Array<float> xyz(static_cast<size_t>(m) * 3);
+#pragma omp parallel for schedule(static)
+  for (int64_t l = 0; l < m; ++l) std::memcpy(&xyz[3 * l], &scene.means[3 * b.gaussians[l]], 3 * sizeof(float));
+  Array<int32_t> idx(static_cast<size_t>(m) * q);
+  Array<float> d2(idx.size());
+  if (m > 0) node_index.query(xyz.data(), m, q, idx.data(), d2.data());
+  b.nodes.resize(static_cast<size_t>(m) * b.k);
+  b.weights.resize(b.nodes.size());
+#pragma omp parallel for schedule(static)
+  for (int64_t l = 0; l < m; ++l) {
+    for (int j = 0; j < b.k; ++j) b.nodes[l * b.k + j] = idx[l * q + j];
+    node_weights(&d2[l * q], q, b.k, mode, temperature, &b.weights[l * b.k]);
+  }
+  return b;
+}
+
+void interpolate_gaussians(const GaussianBinding& b, const std::vector<NodeMotion>& nodes, InterpolationMode mode,
+                           const GaussianScene& rest, GaussianScene& out, bool positions_only, float* displacement) {
+  const int k = b.k;
+  const int per_channel = rest.sh_rest_per_channel();
+  const int64_t m = static_cast<int64_t>(b.gaussians.size());
+#pragma omp parallel for schedule(static)
+  for (int64_t l = 0; l < m; ++l) {
+    const int64_t g = b.gaussians[l];
+    const int32_t* idx = &b.nodes[l * k];
+    const float* w = &b.weights[l * k];
+    const Eigen::Vector3d p = load3(&rest.means[3 * g]);
+    Eigen::Vector3d p_new = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+    for (int j = 0; j < k; ++j) {
+      const NodeMotion& nd = nodes[idx[j]];
+      switch (mode) {
+        case InterpolationMode::Paper: p_new += double(w[j]) * (nd.position - nd.rest); break;
+        case InterpolationMode::Rigid: p_new += double(w[j]) * (nd.rotation * (p - nd.rest) + nd.position); break;
+        case InterpolationMode::Affine:
+          p_new += double(w[j]) * (nd.linear * (p - nd.rest) + nd.position);
+          F += double(w[j]) * nd.linear;
+          break;
+      }
+    }
+    if (mode == InterpolationMode::Paper) p_new += p;
+    if (displacement) displacement[g] = static_cast<float>((p_new - p).norm());
+    float* mo = &out.means[3 * g];
+    mo[0] = static_cast<float>(p_new.x());
+    mo[1] = static_cast<float>(p_new.y());
+    mo[2] = static_cast<float>(p_new.z());
+    if (positions_only) continue;
+
+    const Eigen::Quaterniond q_blend = blend_quaternions(nodes, idx, w, k);
+    float q_in[4], ls_in[3];
+    std::memcpy(q_in, &rest.rotations[4 * g], sizeof q_in);
+    std::memcpy(ls_in, &rest.log_scales[3 * g], sizeof ls_in);
+    float* sh = per_channel ? &out.f_rest[static_cast<size_t>(g) * 3 * per_channel] : nullptr;
+    if (&out != &rest && per_channel)
+      std::memcpy(sh, &rest.f_rest[static_cast<size_t>(g) * 3 * per_channel], 3 * per_channel * sizeof(float));
+    if (mode == InterpolationMode::Affine) {
+      const Eigen::Matrix3d R_F = rotation_part(F, q_blend).toRotationMatrix();
+      transform_gaussian_linear(F, R_F, q_in, ls_in, &out.rotations[4 * g], &out.log_scales[3 * g], sh, per_channel);
+    } else {
+      rotate_gaussian(q_blend, q_blend.toRotationMatrix(), q_in, &out.rotations[4 * g], sh, per_channel);
+      if (&out != &rest) std::memcpy(&out.log_scales[3 * g], ls_in, sizeof ls_in);
+    }
+  }
+}
+
+}  // namespace arapgs

@@ -1,0 +1,56 @@
+// Moving every Gaussian from the deformed ARAP nodes (the paper's eq. 4-6 and
+// two better blends).
+//
+//   paper:  p' = p + sum_i w_i (p'_i - p_i),  q' = normalise(sum_i w_i q_i) ⊗ q,
+//           w = softmax(-|p - p_i| / temperature) over the k nearest nodes
+//   rigid:  p' = sum_i w_i (R_i (p - p_i) + p'_i)  (embedded deformation, Sumner et al. 2007),
+//           q' = q_blend ⊗ q with sign-aligned, normalised node quaternions
+//   affine: p' = sum_i w_i (F_i (p - p_i) + p'_i), Sigma' = F Sigma F^T with F = sum_i w_i F_i,
+//           F_i the least-squares linear map of node i's neighbourhood (stretch changes scales)
+// rigid and affine use w_i = (1 - d_i / d_max)^2 normalised, d_max the distance
+// to the (k+1)-th nearest node: smooth, and zero as a node leaves the k nearest.
+// SH bands 1..3 are rotated by each Gaussian's blended rotation.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "core/gaussian_scene.hpp"
+#include "deform/node_graph.hpp"
+
+namespace arapgs {
+
+class KnnIndex;
+
+enum class InterpolationMode { Paper, Rigid, Affine };
+
+// A node's motion after a solve.
+struct NodeMotion {
+  Eigen::Vector3d rest = Eigen::Vector3d::Zero();
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_i
+  Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();    // F_i (affine mode), else R_i
+};
+
+// Each bound Gaussian's nodes and weights, computed once per edit.
+struct GaussianBinding {
+  int k = 0;
+  std::vector<int64_t> gaussians;  // scene indices, ascending
+  Array<int32_t> nodes;            // gaussians.size() x k
+  Array<float> weights;            // gaussians.size() x k, each row sums to 1
+};
+
+// Finds each Gaussian's k nearest nodes and their weights for `mode`.
+GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> gaussians, const KnnIndex& node_index,
+                               const Vec3List& node_rest, int k, InterpolationMode mode, double temperature);
+
+// Writes the moved Gaussians of `binding` into `out` (which may be `rest`
+// itself); `displacement` (scene count, optional) receives |p' - p|. With
+// positions_only, only means are written.
+void interpolate_gaussians(const GaussianBinding& binding, const std::vector<NodeMotion>& nodes,
+                           InterpolationMode mode, const GaussianScene& rest, GaussianScene& out, bool positions_only,
+                           float* displacement);
+
+}  // namespace arapgs
