@@ -185,7 +185,7 @@ void bind_deform(py::module_& m) {
   m.def(
       "rotate_sh",
       [](CArray<float> coeffs, CArray<double> R) {
-        check_shape(coeffs, "coeffs", -1, coeffs.ndim() == 2 ? coeffs.shape(1) : 0);
+        check_shape(coeffs, "coeffs", -1, coeffs.ndim() == 2 ? coeffs.shape(1) : 9);
         const py::ssize_t n = coeffs.shape(0), w = coeffs.shape(1);
         if (w != 9 && w != 24 && w != 45)
           throw InputError("coeffs: expected 9, 24 or 45 columns (SH degree 1-3, channel-major), got " + std::to_string(w));

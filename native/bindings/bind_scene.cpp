@@ -26,19 +26,27 @@ void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* n
   };
   cls.def_property(
       name,
-      [width_of](py::object self) -> py::object {
+      [width_of, width_kind](py::object self) -> py::object {
         Scene& s = self.cast<Scene&>();
         Array<float>& a = s.*Member;
         if (Member == &Scene::normals && !s.has_normals) return py::none();
         const py::ssize_t w = width_of(s);
-        if (w == 0) return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count)});
+        if (width_kind == 0) return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count)});
         return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count), w});
       },
-      [width_of, name](Scene& s, CArray<float> values) {
+      [width_of, width_kind, name](Scene& s, CArray<float> values) {
         if (Member == &Scene::normals && !s.has_normals)
           throw InputError(std::string(name) + ": this scene has no normals");
         const py::ssize_t w = width_of(s);
-        check_shape(values, name, s.count, w);
+        if (width_kind == 0) {
+          check_shape(values, name, s.count, 0);
+        } else if (w == 0) {  // f_rest of an SH-degree-0 scene: (N, 0)
+          if (!(values.ndim() == 2 && values.shape(0) == s.count && values.shape(1) == 0))
+            throw InputError(std::string(name) + ": expected an array of shape (" + std::to_string(s.count) +
+                             ", 0), got " + shape_string(values));
+        } else {
+          check_shape(values, name, s.count, w);
+        }
         std::memcpy((s.*Member).data(), values.data(), sizeof(float) * (s.*Member).size());
       },
       doc);

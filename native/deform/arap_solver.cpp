@@ -108,9 +108,26 @@ void ArapSolver::place_fixed(const Vec3List& targets) {
   }
 }
 
-// Harmonic interpolation of the displacements: L_ff d_f = -L_fc d_c.
+// The rigid motion that best maps the fixed nodes onto their targets (Kabsch),
+// plus the harmonic interpolation of what it leaves over:
+// p' = T(p) + d, L_ff d_f = -L_fc d_c, d_c = target - T(p_c).
+// When every target follows one rigid motion this is that motion exactly.
 void ArapSolver::initialise_harmonic() {
   const int m = static_cast<int>(free_nodes_.size());
+  Eigen::Vector3d c_rest = Eigen::Vector3d::Zero(), c_target = Eigen::Vector3d::Zero();
+  for (int f : fixed_nodes_) {
+    c_rest += rest_[f];
+    c_target += current_[f];
+  }
+  c_rest /= double(fixed_nodes_.size());
+  c_target /= double(fixed_nodes_.size());
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (int f : fixed_nodes_) H.noalias() += (rest_[f] - c_rest) * (current_[f] - c_target).transpose();
+  const Eigen::Matrix3d R = fit_rotation_svd(H);
+  const Eigen::Quaterniond q(R);
+  auto rigid = [&](const Eigen::Vector3d& p) { return Eigen::Vector3d(R * (p - c_rest) + c_target); };
+  rotations_.assign(node_count(), R);
+  quaternions_.assign(node_count(), q);
   if (m == 0) return;
 #pragma omp parallel for schedule(static)
   for (int r = 0; r < m; ++r) {
@@ -118,14 +135,14 @@ void ArapSolver::initialise_harmonic() {
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (int e = graph_.offsets[i]; e < graph_.offsets[i + 1]; ++e) {
       const int j = graph_.neighbors[e];
-      if (free_index_[j] < 0) b += graph_.weights[e] * (current_[j] - rest_[j]);
+      if (free_index_[j] < 0) b += graph_.weights[e] * (current_[j] - rigid(rest_[j]));
     }
     rhs_[3 * r] = b.x(); rhs_[3 * r + 1] = b.y(); rhs_[3 * r + 2] = b.z();
   }
   factor_.solve(rhs_.data(), rhs_.data());
   for (int r = 0; r < m; ++r) {
     const int i = free_nodes_[r];
-    current_[i] = rest_[i] + Eigen::Vector3d(rhs_[3 * r], rhs_[3 * r + 1], rhs_[3 * r + 2]);
+    current_[i] = rigid(rest_[i]) + Eigen::Vector3d(rhs_[3 * r], rhs_[3 * r + 1], rhs_[3 * r + 2]);
   }
 }
 

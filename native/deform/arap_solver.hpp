@@ -33,7 +33,8 @@ struct ArapOptions {
 // Where the iterations start.
 enum class ArapStart {
   Rest,      // p' = p (fixed nodes at their targets): the paper's initialisation
-  Harmonic,  // p' = p + d, d the harmonic (Laplacian) interpolation of the fixed nodes' displacements
+  Harmonic,  // p' = T(p) + d: T the rigid motion fitting the targets best, d the harmonic
+             // (Laplacian) interpolation of the targets' residuals
   Current,   // the previous solution (warm start for interactive dragging)
 };
 

@@ -1,6 +1,7 @@
 #include "deform/sh_rotation.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <array>
 #include <cmath>
 
@@ -43,22 +44,45 @@ struct BandSampler {
 };
 
 template <int N, class Basis>
-BandSampler<N> make_sampler(Basis basis, unsigned salt) {
-  // Spread directions on the sphere (golden spiral, rotated by `salt`) make A well conditioned.
-  BandSampler<N> s;
+Eigen::Matrix<double, N, N> basis_matrix(Basis basis, const std::array<Eigen::Vector3d, N>& dirs) {
   Eigen::Matrix<double, N, N> A;
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
   for (int j = 0; j < N; ++j) {
-    const double z = 1.0 - (2.0 * j + 1.0) / N;
-    const double r = std::sqrt(1.0 - z * z);
-    const double phi = golden * j + 0.37 * salt;
-    s.dirs[j] = Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z).normalized();
     double y[N];
-    basis(s.dirs[j], y);
+    basis(dirs[j], y);
     for (int k = 0; k < N; ++k) A(j, k) = y[k];
   }
-  s.a_inv = A.inverse();
-  return s;
+  return A;
+}
+
+// Picks, among deterministic pseudo-random direction sets, the one whose basis
+// matrix is best conditioned (symmetric sets can be singular for a band).
+template <int N, class Basis>
+BandSampler<N> make_sampler(Basis basis, uint64_t seed) {
+  BandSampler<N> best;
+  double best_cond = INFINITY;
+  uint64_t state = seed;
+  auto uniform = [&state]() {  // SplitMix64 -> [0, 1)
+    uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    std::array<Eigen::Vector3d, N> dirs;
+    for (int j = 0; j < N; ++j) {
+      const double z = 2 * uniform() - 1, phi = 2 * M_PI * uniform(), r = std::sqrt(std::max(0.0, 1 - z * z));
+      dirs[j] = Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z);
+    }
+    const Eigen::Matrix<double, N, N> A = basis_matrix<N>(basis, dirs);
+    const auto sv = Eigen::JacobiSVD<Eigen::Matrix<double, N, N>>(A).singularValues();
+    const double cond = sv[0] / sv[N - 1];
+    if (cond < best_cond) {
+      best_cond = cond;
+      best.dirs = dirs;
+      best.a_inv = A.inverse();
+    }
+  }
+  return best;
 }
 
 const BandSampler<5>& sampler2() {

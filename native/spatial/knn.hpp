@@ -17,7 +17,9 @@ class KnnIndex {
   int64_t size() const;
 
   // For each of the `m` queries (m x 3 row-major), the `k` nearest indexed
-  // points in ascending distance (equal distances: lower index first):
+  // points in ascending distance (equal distances: lower index first; which
+  // of several points tied at the k-th distance is kept is decided by the tree,
+  // deterministically):
   // indices (m x k) and squared Euclidean distances (m x k). Requires
   // 1 <= k <= size(). Queries are processed in Morton order for cache
   // locality, in parallel; the result does not depend on the thread count.

@@ -1,0 +1,56 @@
+"""``deform SCENE.ply --recipe EDIT.json -o OUT.ply [--report REPORT.json]``: one ARAP edit."""
+
+import time
+
+from ._util import StageProgress, check_output_path, write_json
+
+
+def add_parser(sub):
+    p = sub.add_parser("deform", help="apply an edit recipe (handles, anchors, parameters) to a scene",
+                       description="Deforms SCENE.ply as rigidly as possible so that its handles reach their "
+                                   "targets, and writes the result (the input is never modified).")
+    p.add_argument("scene", metavar="SCENE.ply")
+    p.add_argument("--recipe", required=True, metavar="EDIT.json", help="the edit (see docs/recipes.md)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.ply")
+    p.add_argument("--report", metavar="REPORT.json", help="write parameters, timings, energies and counts")
+    p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
+    p.add_argument("--ascii", action="store_true", help="write an ASCII PLY")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    return p
+
+
+def run(args):
+    from ..deform import Deformer, load_recipe
+    from ..scene import load_ply, save_ply
+
+    check_output_path(args.output, args.scene, args.recipe)
+    if args.report:
+        check_output_path(args.report, args.scene, args.recipe, args.output)
+    progress = StageProgress(args.quiet)
+    t0 = time.perf_counter()
+    recipe = load_recipe(args.recipe)
+    progress.message(f"loading {args.scene}")
+    scene, read = load_ply(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
+    t_load = time.perf_counter() - t0
+    progress.message(f"{scene.count} Gaussians, SH degree {scene.sh_degree}")
+
+    deformer = Deformer(scene, recipe, progress)
+    deformer.solve()
+    deformer.apply(scene)  # in place: the file on disk is the original
+    t_save = time.perf_counter()
+    progress.message(f"writing {args.output}")
+    save_ply(scene, args.output, ascii=args.ascii)
+    report = deformer.report()
+    report["input"] = {"path": args.scene, "format": read["format"], "dropped_nonfinite": read["dropped_nonfinite"]}
+    report["output"] = args.output
+    report["timings_s"]["load"] = t_load
+    report["timings_s"]["save"] = time.perf_counter() - t_save
+    report["timings_s"]["total"] = time.perf_counter() - t0
+    for warning in report.get("warnings", []):
+        progress.message(f"warning: {warning}")
+    progress.message(f"moved {report['moved_gaussians']} Gaussians; energy {report['initial_energy']:.4g} -> "
+                     f"{report['energy'][-1] if report['energy'] else report['initial_energy']:.4g} "
+                     f"in {report['iterations']} iterations")
+    if args.report:
+        write_json(args.report, report)
+    return 0
