@@ -23,10 +23,12 @@ ArapSolver::ArapSolver(Vec3List rest, NodeGraph graph) : rest_(std::move(rest)),
   for (int i = 0; i < n; ++i)
     if (!rest_[i].allFinite()) throw InputError("ARAP: rest position of node " + std::to_string(i) + " is not finite");
   weighted_rest_edges_.resize(graph_.neighbors.size());
+  rest_edges_.resize(graph_.neighbors.size());
   weighted_edge_sums_.assign(n, Eigen::Vector3d::Zero());
   for (int i = 0; i < n; ++i)
     for (int e = graph_.offsets[i]; e < graph_.offsets[i + 1]; ++e) {
-      weighted_rest_edges_[e] = graph_.weights[e] * (rest_[i] - rest_[graph_.neighbors[e]]);
+      rest_edges_[e] = rest_[i] - rest_[graph_.neighbors[e]];
+      weighted_rest_edges_[e] = graph_.weights[e] * rest_edges_[e];
       weighted_edge_sums_[i] += weighted_rest_edges_[e];
     }
   current_ = rest_;
@@ -146,19 +148,49 @@ void ArapSolver::initialise_harmonic() {
   }
 }
 
-void ArapSolver::local_step(RotationFit fit) {
+// Fits every R_i to the current positions. With `energy_of_previous`, also
+// stores each node's energy for the rotations it had before (so the energy of
+// the last global step costs no extra pass). The iterative fit is warm-started
+// and kept only where it does not lose to the previous rotation, so E never rises.
+void ArapSolver::local_step(RotationFit fit, bool energy_of_previous) {
   const int n = node_count();
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-    for (int e = graph_.offsets[i]; e < graph_.offsets[i + 1]; ++e)
-      S.noalias() += weighted_rest_edges_[e] * (current_[i] - current_[graph_.neighbors[e]]).transpose();
+    // Plain scalar accumulators: 3x3 Eigen temporaries per edge cost twice as much here.
+    double s00 = 0, s01 = 0, s02 = 0, s10 = 0, s11 = 0, s12 = 0, s20 = 0, s21 = 0, s22 = 0;
+    double e_prev = 0;
+    const Eigen::Matrix3d& R_prev = rotations_[i];
+    const double* pi = current_[i].data();
+    for (int e = graph_.offsets[i]; e < graph_.offsets[i + 1]; ++e) {
+      const double* pj = current_[graph_.neighbors[e]].data();
+      const double d0 = pi[0] - pj[0], d1 = pi[1] - pj[1], d2 = pi[2] - pj[2];
+      const double* we = weighted_rest_edges_[e].data();
+      s00 += we[0] * d0; s01 += we[0] * d1; s02 += we[0] * d2;
+      s10 += we[1] * d0; s11 += we[1] * d1; s12 += we[1] * d2;
+      s20 += we[2] * d0; s21 += we[2] * d1; s22 += we[2] * d2;
+      if (energy_of_previous) {
+        const double* r = rest_edges_[e].data();
+        const double r0 = d0 - (R_prev(0, 0) * r[0] + R_prev(0, 1) * r[1] + R_prev(0, 2) * r[2]);
+        const double r1 = d1 - (R_prev(1, 0) * r[0] + R_prev(1, 1) * r[1] + R_prev(1, 2) * r[2]);
+        const double r2 = d2 - (R_prev(2, 0) * r[0] + R_prev(2, 1) * r[1] + R_prev(2, 2) * r[2]);
+        e_prev += graph_.weights[e] * (r0 * r0 + r1 * r1 + r2 * r2);
+      }
+    }
+    Eigen::Matrix3d S;
+    S << s00, s01, s02, s10, s11, s12, s20, s21, s22;
+    if (energy_of_previous) node_energy_[i] = e_prev;
     if (fit == RotationFit::Svd) {
       rotations_[i] = fit_rotation_svd(S);
       quaternions_[i] = Eigen::Quaterniond(rotations_[i]);
     } else {
-      fit_rotation_iterative(S, quaternions_[i]);
-      rotations_[i] = quaternions_[i].toRotationMatrix();
+      // tr(R S) is what the fit maximises: E_i = const - 2 tr(R S).
+      Eigen::Quaterniond q = quaternions_[i];
+      fit_rotation_iterative(S, q, kIterativeFitSteps, 1e-10);
+      const Eigen::Matrix3d R = q.toRotationMatrix();
+      if ((R * S).trace() >= (R_prev * S).trace()) {
+        rotations_[i] = R;
+        quaternions_[i] = q;
+      }
     }
   }
 }
@@ -194,11 +226,14 @@ double ArapSolver::node_energy(int i, const Vec3List& p, const Eigen::Matrix3d& 
 
 double ArapSolver::energy() const {
   const int n = node_count();
-  std::vector<double>& per_node = const_cast<std::vector<double>&>(node_energy_);
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) per_node[i] = node_energy(i, current_, rotations_[i]);
+  for (int i = 0; i < n; ++i) node_energy_[i] = node_energy(i, current_, rotations_[i]);
+  return summed_node_energy();
+}
+
+double ArapSolver::summed_node_energy() const {
   double total = 0;  // serial sum: the same bits for any thread count
-  for (int i = 0; i < n; ++i) total += per_node[i];
+  for (double e : node_energy_) total += e;
   return total;
 }
 
@@ -231,13 +266,14 @@ ArapSolveStats ArapSolver::solve(const Vec3List& targets, const ArapOptions& opt
   place_fixed(targets);
   if (start == ArapStart::Harmonic) initialise_harmonic();
   ArapSolveStats stats;
-  local_step(options.rotation_fit);
+  local_step(options.rotation_fit, false);
   stats.initial_energy = energy();
   double previous = stats.initial_energy;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (it > 0) local_step(options.rotation_fit);
     global_step();
-    const double e = energy();
+    // Refit the rotations to the new positions; the pass also yields E(p'_it, R_it).
+    local_step(options.rotation_fit, true);
+    const double e = summed_node_energy();
     stats.energy.push_back(e);
     stats.iterations = it + 1;
     if (options.on_iteration && options.on_iteration(it + 1, e)) throw Cancelled();

@@ -62,6 +62,7 @@ class ArapSolver {
   const std::vector<int>& fixed() const { return fixed_nodes_; }
 
   // Moves the fixed nodes to `targets` (same order as set_fixed) and iterates.
+  // Afterwards the rotations are fitted to the final positions.
   ArapSolveStats solve(const Vec3List& targets, const ArapOptions& options, ArapStart start);
 
   const Vec3List& positions() const { return current_; }
@@ -80,12 +81,14 @@ class ArapSolver {
   void factorize_free_block();
   void place_fixed(const Vec3List& targets);
   void initialise_harmonic();
-  void local_step(RotationFit fit);
+  void local_step(RotationFit fit, bool energy_of_previous);
+  double summed_node_energy() const;
   void global_step();
   double node_energy(int i, const Vec3List& p, const Eigen::Matrix3d& R) const;
 
   Vec3List rest_;
   NodeGraph graph_;
+  std::vector<Eigen::Vector3d> rest_edges_;           // per directed edge: p_i - p_j
   std::vector<Eigen::Vector3d> weighted_rest_edges_;  // per directed edge: w_ij (p_i - p_j)
   std::vector<Eigen::Vector3d> weighted_edge_sums_;   // per node: sum_j w_ij (p_i - p_j)
 
@@ -99,7 +102,8 @@ class ArapSolver {
   std::vector<Eigen::Matrix3d> rotations_;
   std::vector<Eigen::Quaterniond> quaternions_;  // warm starts of the iterative fit
   std::vector<double> rhs_;                      // free rows x 3
-  std::vector<double> node_energy_;
+  mutable std::vector<double> node_energy_;
+  static constexpr int kIterativeFitSteps = 4;  // warm-started: a few steps per ARAP iteration suffice
 };
 
 }  // namespace arapgs
