@@ -23,8 +23,6 @@ For a loop (an optimiser, a viewport) keep one :class:`Renderer`: it reuses its 
 """
 
 import numbers
-import sys
-import types
 
 import numpy as np
 
@@ -182,15 +180,3 @@ def _float_array(value, name):
         raise ValueError(f"{name}: expected a numeric array, got dtype {arr.dtype}")
     return np.ascontiguousarray(arr, dtype=np.float32)
 
-
-class _CallableModule(types.ModuleType):
-    """``arap_gs.render`` is both this module and its :func:`render` function: importing the submodule
-    (``from arap_gs.render import Renderer``) makes Python bind the package attribute ``render`` to the
-    module, so the module forwards calls to :func:`render` and ``arap_gs.render(scene, camera)`` works
-    whatever was imported first."""
-
-    def __call__(self, *args, **kwargs):
-        return render(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableModule
