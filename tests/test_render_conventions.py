@@ -11,6 +11,7 @@ import pytest
 import arap_gs
 import render_reference as ref
 from arap_gs.native import core
+from conftest import data_file
 
 
 def single_gaussian(point, sigma=0.02, colour=(1.0, 0.5, 0.25), logit=3.0):
@@ -107,7 +108,7 @@ def rotate_scene_degree1(d, Q):
 
 
 def test_rotating_scene_and_camera_together_leaves_the_image_unchanged():
-    # SH degree 1 with the band-1 rotation written here; degree 2-3 need the engine's SH rotation.
+    # SH degree 1 with the band-1 rotation written here, independently of the engine's SH rotation.
     rng = np.random.default_rng(21)
     d = ref.rounded(ref.random_scene(rng, 300, 1))
     d["f_rest"] *= 4  # strongly view-dependent, so a wrong SH rotation would show
@@ -126,6 +127,45 @@ def test_rotating_scene_and_camera_together_leaves_the_image_unchanged():
     unrotated_sh = {**moved, "f_rest": d["f_rest"]}
     c = arap_gs.render(ref.to_scene(arap_gs, unrotated_sh), cam_moved.to_camera(arap_gs))
     assert np.abs(a["rgb"] - c["rgb"]).max() > 0.05
+
+
+def moved_camera(cam, Q, shift):
+    """The camera that sees p' = Q p + shift as `cam` sees p: R' = R Q^T, t' = t - R Q^T shift."""
+    R = cam.R @ Q.T
+    return ref.RefCamera(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, R, cam.t - R @ shift)
+
+
+def assert_same_image_after_motion(scene, cam, Q, shift):
+    moved = scene.copy()
+    M = np.eye(4)
+    M[:3, :3], M[:3, 3] = Q, shift
+    arap_gs.transform_scene(moved, M)  # the engine's SH rotation (bands 1-3)
+    a = arap_gs.render(scene, cam.to_camera(arap_gs), background=(0.2, 0.2, 0.2))
+    b = arap_gs.render(moved, moved_camera(cam, Q, shift).to_camera(arap_gs), background=(0.2, 0.2, 0.2))
+    clear = ref.render(ref.scene_dict(scene), cam, record=True)["margin"] >= 1e-4
+    assert clear.mean() > 0.99
+    assert np.abs(a["rgb"] - b["rgb"]).max(-1)[clear].max() <= 1e-4
+    assert np.abs(a["alpha"] - b["alpha"])[clear].max() <= 1e-4
+    # the same motion without rotating the SH changes the colours: the comparison can tell
+    unrotated = arap_gs.scene_from_arrays(moved.means, moved.f_dc, moved.opacity, moved.log_scales, moved.rotations,
+                                          scene.f_rest)
+    c = arap_gs.render(unrotated, moved_camera(cam, Q, shift).to_camera(arap_gs), background=(0.2, 0.2, 0.2))
+    assert np.abs(a["rgb"] - c["rgb"]).max() > 0.02
+
+
+def test_moving_a_degree_3_scene_and_the_camera_together_leaves_the_image_unchanged():
+    rng = np.random.default_rng(22)
+    d = ref.rounded(ref.random_scene(rng, 300, 3))
+    d["f_rest"] *= 3
+    cam = ref.look_at((0.2, -0.3, 0.0), (0, 0, 4), (0, -1, 0), 48, 40, 60)
+    assert_same_image_after_motion(ref.to_scene(arap_gs, d), cam, rotation((0.2, 1.0, -0.7), 110.0),
+                                   np.array([0.5, -2.0, 1.0]))
+
+
+def test_moving_a_real_scene_and_the_camera_together_leaves_the_image_unchanged():
+    scene = arap_gs.load_ply(data_file("fruit_drops/fruit_drops_minimal.ply"))
+    cam = ref.framing_camera(np.asarray(scene.means, np.float64), 64, 48, (0.3, -0.5, -1.0), (0, -1, 0), fill=1.2)
+    assert_same_image_after_motion(scene, cam, rotation((1.0, 0.4, 0.2), -65.0), np.array([0.1, 0.3, -0.2]))
 
 
 def real_like_scene(n=3000, seed=5, degree=2):
