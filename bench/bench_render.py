@@ -111,8 +111,10 @@ def bench_case(scene, n, size, threads, repeats):
     }
 
 
-def bench_peer(threads, repeats):
-    """The tests' float64 numpy reference renderer and the rasterizer on the same small input."""
+def bench_peer(repeats):
+    """The tests' float64 numpy reference renderer and the rasterizer on the same small input, both on
+    one thread (the reference is single-threaded numpy)."""
+    threads = 1
     d = ref.rounded(trained_like_scene(3000, seed=7))
     scene = ref.to_scene(arap_gs, d)
     cam = bench_camera(96)
@@ -122,7 +124,7 @@ def bench_peer(threads, repeats):
     native = time_calls(lambda: renderer.render(scene, native_cam, threads=threads), max(repeats, 5))
     reference = time_calls(lambda: ref.render(d, cam), max(1, repeats // 2))
     diff = float(np.abs(renderer.render(scene, native_cam, threads=threads)["rgb"] - ref.render(d, cam)["rgb"]).max())
-    return {"gaussians": 3000, "width": 96, "height": 96, "native_forward": native,
+    return {"gaussians": 3000, "width": 96, "height": 96, "threads": threads, "native_forward": native,
             "reference_forward": reference, "speedup": reference["median_s"] / native["median_s"],
             "max_abs_difference": diff}
 
@@ -160,7 +162,7 @@ def main(argv=None):
                   f"blend {case['forward_blend_evaluations_per_s_per_core'] / 1e9:.2f}e9 (fwd) "
                   f"{case['backward_blend_evaluations_per_s_per_core'] / 1e9:.2f}e9 (bwd) evaluations/s/core",
                   flush=True)
-    result["peer"] = bench_peer(args.threads, args.repeats)
+    result["peer"] = bench_peer(args.repeats)
     result["machine"]["load_average_after"] = load_average()
     print(f"peer: reference {result['peer']['reference_forward']['median_s'] * 1e3:.0f} ms, "
           f"rasterizer {result['peer']['native_forward']['median_s'] * 1e3:.2f} ms, "

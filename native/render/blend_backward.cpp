@@ -60,7 +60,7 @@ void visit_lanes(const SplatLanes& s, int p, float x0, float dy, BackwardPixels&
   const LaneAlpha e = lane_alpha(s, x0, dy);
   const f8 alpha = e.alpha, oG = s.opacity * e.G;
   const i8 ok = (s.index <= load(P.last + p)) & e.drawn;
-  const f8 inv = 1.f / (1.f - alpha);
+  const f8 inv = reciprocal(1.f - alpha);
   const f8 T_old = load(P.T + p);
   const f8 T = T_old * inv;  // transmittance in front of this splat
   const f8 cr = load(P.acc_r + p), cg = load(P.acc_g + p), cb = load(P.acc_b + p);
@@ -104,23 +104,23 @@ SplatGrad2D visit_splat(const ProjectedSplat& s, int j, const TileFrame& f, Back
           {sum(acc.r), sum(acc.g), sum(acc.bl)}};
 }
 
-// Visits render tile t's contributors back to front; writes one SplatGrad2D per list entry, at the
-// entry's slot (zeros for entries behind every pixel's last contributor).
+// Visits render tile t's contributors back to front; writes one SplatGrad2D per visited list entry, at
+// the entry's slot, and the tile's tile_visited_rank.
 uint64_t backward_tile(RenderWorkspace& ws, const TileFrame& f, BackwardPixels& P) {
   alignas(64) ProjectedSplat batch[kBatch];
   uint64_t evals = 0;
   const int tx = f.x0 / raster::kTile, ty = f.y0 / raster::kTile;
-  const uint32_t begin = ws.bins.begin(f.t), end = ws.bins.end(f.t);
+  const uint32_t begin = ws.bins.begin(f.t);
   const uint32_t stop = begin + ws.pixels.tile_contributors[f.t];
   SplatGrad2D* out = ws.entry_grads.data();
   const uint32_t* rows = ws.bins.tile_splats.data();
-  for (uint32_t e = stop; e < end; ++e) out[entry_slot(ws.bins, rows[e], ws.splats[rows[e]], tx, ty)] = SplatGrad2D{};
+  ws.tile_visited_rank[f.t] = stop > begin ? ws.bins.depth_rank[rows[stop - 1]] + 1 : 0;
   for (uint32_t b1 = stop; b1 > begin;) {
     const uint32_t b0 = b1 - std::min<uint32_t>(kBatch, b1 - begin);
     for (uint32_t e = b0; e < b1; ++e) batch[e - b0] = ws.splats[rows[e]];
     for (uint32_t e = b1; e-- > b0;) {
       const ProjectedSplat& s = batch[e - b0];
-      out[entry_slot(ws.bins, rows[e], s, tx, ty)] = visit_splat(s, int(e - begin), f, P, evals);
+      out[entry_slot(s, tx, ty)] = visit_splat(s, int(e - begin), f, P, evals);
     }
     b1 = b0;
   }
@@ -131,6 +131,7 @@ uint64_t backward_tile(RenderWorkspace& ws, const TileFrame& f, BackwardPixels& 
 
 void blend_backward(RenderWorkspace& ws, const float* v_rgb, const float* v_alpha) {
   ws.entry_grads.resize(ws.bins.entries);
+  ws.tile_visited_rank.resize(ws.grid.count());
   const int tiles = ws.grid.count();
   uint64_t evaluations = 0;
 #pragma omp parallel num_threads(ws.threads) reduction(+ : evaluations)

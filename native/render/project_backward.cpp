@@ -26,14 +26,17 @@ struct Grad2D {
 
 Grad2D sum_entries(const RenderWorkspace& ws, int64_t row) {
   Grad2D g;
-  const uint64_t b = ws.bins.entry_offset[row], e = ws.bins.entry_offset[row + 1];
-  for (uint64_t k = b; k < e; ++k) {
-    const SplatGrad2D& s = ws.entry_grads[k];
-    g.u += s.mean[0], g.v += s.mean[1];
-    g.A += s.conic[0], g.B += s.conic[1], g.C += s.conic[2];
-    g.opacity += s.opacity;
-    g.rgb += Vector3d(s.rgb[0], s.rgb[1], s.rgb[2]);
-  }
+  const ProjectedSplat& s = ws.splats[row];
+  const uint32_t rank = ws.bins.depth_rank[row];
+  const SplatGrad2D* slot = ws.entry_grads.data() + ws.bins.entry_offset[row];
+  for (int ty = s.tile_y0; ty < s.tile_y1; ++ty)
+    for (int tx = s.tile_x0; tx < s.tile_x1; ++tx, ++slot) {
+      if (rank >= ws.tile_visited_rank[local_tile(ws.grid, tx, ty)]) continue;  // behind every pixel's last splat
+      g.u += slot->mean[0], g.v += slot->mean[1];
+      g.A += slot->conic[0], g.B += slot->conic[1], g.C += slot->conic[2];
+      g.opacity += slot->opacity;
+      g.rgb += Vector3d(slot->rgb[0], slot->rgb[1], slot->rgb[2]);
+    }
   return g;
 }
 

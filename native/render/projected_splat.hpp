@@ -17,7 +17,8 @@ struct ProjectedSplat {
   // which changes nothing (they would be skipped by the alpha test) and saves most of the work.
   float extent_x, extent_y;
   int16_t tile_x0, tile_y0, tile_x1, tile_y1;  // tiles it is binned into, half-open, within the render
-  float unused[2];                             // pads the record to 64 bytes
+  uint32_t first_entry;                        // entry number of its first (splat, tile) pair (set by binning)
+  float unused;                                // pads the record to 64 bytes
 };
 
 static_assert(sizeof(ProjectedSplat) == 64, "ProjectedSplat should stay one cache line");

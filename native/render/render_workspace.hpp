@@ -61,7 +61,10 @@ struct RenderWorkspace {
   RenderStats stats;
 
   // Backward scratch.
-  Array<SplatGrad2D> entry_grads;  // (entries,) per splat-tile pair, at its entry_slot
+  Array<SplatGrad2D> entry_grads;  // (entries,) per splat-tile pair, at its entry_slot; only visited pairs
+  // (tiles,) 1 + depth rank of the last splat the backward pass visited in each tile (0: none): pair
+  // (r, t) was visited, and its entry_grads slot written, iff depth_rank[r] < tile_visited_rank[t].
+  Array<uint32_t> tile_visited_rank;
 };
 
 }  // namespace arapgs

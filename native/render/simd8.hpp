@@ -68,6 +68,15 @@ inline f8 max(f8 a, f8 b) {
   return a > b ? a : b;
 #endif
 }
+// 1 / x to about 1 ulp: the 12-bit hardware estimate refined by one Newton step (exact division elsewhere).
+inline f8 reciprocal(f8 x) {
+#if defined(__AVX__)
+  const f8 r = _mm256_rcp_ps(x);
+  return r * (2.f - x * r);
+#else
+  return 1.f / x;
+#endif
+}
 inline f8 floor(f8 x) {
 #if defined(__AVX__)
   return _mm256_floor_ps(x);

@@ -10,7 +10,7 @@ namespace arapgs {
 namespace {
 
 // entry_offset (prefix sums of tiles_touched), the visible rows in row order, and their depth keys.
-void collect_visible(const ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, TileBins& bins) {
+void collect_visible(ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, TileBins& bins) {
   bins.entry_offset.resize(size_t(rows) + 1);
   bins.depth_order.resize(rows);
   bins.sort_keys.resize(rows);
@@ -20,6 +20,7 @@ void collect_visible(const ProjectedSplat* splats, const uint32_t* tiles_touched
     bins.entry_offset[r] = total;
     total += tiles_touched[r];
     if (!tiles_touched[r]) continue;
+    splats[r].first_entry = uint32_t(total - tiles_touched[r]);  // checked below: total < 2^32
     uint32_t bits;
     std::memcpy(&bits, &splats[r].depth, sizeof bits);  // depth > 0: the bit pattern orders like the value
     bins.depth_order[visible] = uint32_t(r);
@@ -61,6 +62,8 @@ void sort_by_depth(TileBins& bins) {
     std::swap(rows, rows2);
   }
   if (rows != bins.depth_order.data()) std::memcpy(bins.depth_order.data(), rows, n * sizeof(uint32_t));
+  bins.depth_rank.resize(bins.rows);
+  for (size_t i = 0; i < n; ++i) bins.depth_rank[bins.depth_order[i]] = uint32_t(i);
 }
 
 template <class Visit>
@@ -113,7 +116,7 @@ void fill_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, 
 
 }  // namespace
 
-void bin_splats(const ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, const TileGrid& grid,
+void bin_splats(ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, const TileGrid& grid,
                 int threads, TileBins& bins) {
   bins.rows = rows;
   collect_visible(splats, tiles_touched, rows, bins);

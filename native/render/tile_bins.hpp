@@ -25,6 +25,7 @@ struct TileBins {
   Array<uint32_t> tile_start;     // (tiles + 1,) tile t's list is tile_splats[tile_start[t] .. tile_start[t + 1]]
   Array<uint32_t> tile_splats;    // (entries,) render rows, front to back within each tile
   Array<uint32_t> depth_order;    // (visible,) visible rows sorted by (depth, row)
+  Array<uint32_t> depth_rank;     // (rows,) position of a visible row in depth_order (tile lists follow it)
 
   // Scratch.
   Array<uint32_t> sort_keys, sort_keys_swap, sort_rows_swap;
@@ -37,12 +38,13 @@ struct TileBins {
 
 // Builds the tile lists of the `rows` projected splats (tiles_touched[r] == 0: culled). The order within
 // every tile equals a global stable sort by (float depth, render row).
-void bin_splats(const ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, const TileGrid& grid,
+// Also sets each binned splat's first_entry.
+void bin_splats(ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t rows, const TileGrid& grid,
                 int threads, TileBins& bins);
 
-// The entry number of splat `s` (render row r) in image tile (tx, ty).
-inline uint64_t entry_slot(const TileBins& bins, uint32_t r, const ProjectedSplat& s, int tx, int ty) {
-  return bins.entry_offset[r] + uint64_t((ty - s.tile_y0) * (s.tile_x1 - s.tile_x0) + (tx - s.tile_x0));
+// The entry number of splat `s` in image tile (tx, ty).
+inline uint32_t entry_slot(const ProjectedSplat& s, int tx, int ty) {
+  return s.first_entry + uint32_t((ty - s.tile_y0) * (s.tile_x1 - s.tile_x0) + (tx - s.tile_x0));
 }
 
 // Render-local index of tile (tx, ty) of the image grid.
