@@ -292,6 +292,33 @@ def test_the_gil_is_released_while_rendering():
     assert ticks > 1000, "the main thread could not run while the render computed"
 
 
+def test_a_renderer_busy_in_another_thread_refuses_instead_of_corrupting():
+    scene = real_like_scene(200_000, seed=9, degree=0)
+    cam = ref.look_at((0, 0, 0), (0, 0, 4), (0, -1, 0), 512, 512, 50).to_camera(arap_gs)
+    renderer = arap_gs.Renderer()
+    started = threading.Event()
+    errors = []
+
+    def render_loop():
+        started.set()
+        for _ in range(3):
+            renderer.render(scene, cam, threads=1)
+
+    worker = threading.Thread(target=render_loop)
+    worker.start()
+    started.wait()
+    for _ in range(200):
+        try:
+            renderer.render(SCENE, GOOD)
+        except RuntimeError as exc:
+            errors.append(str(exc))
+            break
+        time.sleep(0.002)
+    worker.join()
+    assert errors and "busy" in errors[0]
+    assert renderer.render(SCENE, GOOD)["rgb"].shape == (25, 33, 3)  # usable again afterwards
+
+
 # --------------------------------------------------------------------------------------------------
 # invalid input: ValueError naming the argument
 

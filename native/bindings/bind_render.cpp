@@ -3,7 +3,9 @@
 
 #include <array>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <stdexcept>
 
 #include "bindings/bind.hpp"
 #include "bindings/numpy_views.hpp"
@@ -24,9 +26,20 @@ void check_image_shape(const py::array& a, const char* name, py::ssize_t h, py::
                      shape_string(a));
 }
 
+// Holds the workspace while a call computes (with the GIL released): a second thread using the same
+// Renderer gets an error instead of a corrupted workspace.
+struct BusyGuard {
+  std::unique_lock<std::mutex> lock;
+  explicit BusyGuard(std::mutex& m) : lock(m, std::try_to_lock) {
+    if (!lock.owns_lock())
+      throw std::runtime_error("Renderer: busy with a render in another thread; use one Renderer per thread");
+  }
+};
+
 // A renderer for one scene at a time; the scene and subset of the last forward stay referenced so the
 // backward pass reads the same memory.
 struct PyRenderer {
+  std::mutex busy;
   RenderWorkspace ws;
   std::shared_ptr<Scene> scene;
   CArray<int64_t> subset;
@@ -36,6 +49,7 @@ struct PyRenderer {
   py::dict forward(std::shared_ptr<Scene> s, const Camera& camera, std::array<float, 3> background,
                    std::optional<std::array<int, 4>> rect_xyxy, bool depth, int sh_degree,
                    std::optional<CArray<int64_t>> subset_rows, int threads) {
+    BusyGuard guard(busy);
     RenderOptions o;
     for (int c = 0; c < 3; ++c) o.background[c] = background[c];
     o.use_rect = rect_xyxy.has_value();
@@ -73,6 +87,7 @@ struct PyRenderer {
   }
 
   py::dict backward(CArray<float> v_rgb, std::optional<CArray<float>> v_alpha) {
+    BusyGuard guard(busy);
     if (!ws.has_forward) throw InputError("backward: call forward first");
     check_image_shape(v_rgb, "v_rgb", rect.height(), rect.width(), 3);
     if (v_alpha) check_image_shape(*v_alpha, "v_alpha", rect.height(), rect.width(), 0);
