@@ -85,6 +85,7 @@ def bench_case(scene, n, size, threads, repeats):
     forward = time_calls(lambda: renderer.render(scene, cam, threads=threads), repeats)
     stats_f = renderer.stats
     seconds_f = dict(stats_f["seconds"])
+    cpu_f = dict(stats_f["cpu_seconds"])
 
     def both():
         renderer.render(scene, cam, threads=threads)
@@ -93,7 +94,6 @@ def bench_case(scene, n, size, threads, repeats):
     forward_backward = time_calls(both, repeats)
     stats = renderer.stats
     alpha = renderer.render(scene, cam, threads=threads)["alpha"]
-    per_core = lambda evals, seconds: evals / seconds / threads if seconds > 0 else None  # noqa: E731
     return {
         "gaussians": n, "width": size, "height": size, "threads": threads,
         "forward": forward, "forward_backward": forward_backward,
@@ -102,10 +102,12 @@ def bench_case(scene, n, size, threads, repeats):
         "tile_evaluations_graphdeco": stats["tile_evaluations"],
         "stage_seconds_forward": seconds_f, "stage_seconds_backward": {
             k: stats["seconds"][k] for k in ("blend_backward", "project_backward")},
-        "forward_evaluations_per_s_per_core": per_core(stats_f["evaluations"], forward["median_s"]),
-        "forward_blend_evaluations_per_s_per_core": per_core(stats_f["evaluations"], seconds_f["blend"]),
-        "backward_blend_evaluations_per_s_per_core": per_core(stats["backward_evaluations"],
-                                                              stats["seconds"]["blend_backward"]),
+        "stage_cpu_seconds_forward": cpu_f, "stage_cpu_seconds_backward": {
+            k: stats["cpu_seconds"][k] for k in ("blend_backward", "project_backward")},
+        # per core = per CPU second of the process (the steady measure on a shared machine)
+        "forward_evaluations_per_cpu_s": stats_f["evaluations"] / forward["cpu_median_s"],
+        "forward_blend_evaluations_per_cpu_s": stats_f["evaluations"] / cpu_f["blend"],
+        "backward_blend_evaluations_per_cpu_s": stats["backward_evaluations"] / stats["cpu_seconds"]["blend_backward"],
         "mean_alpha": float(alpha.mean()),
         "evaluations_per_pixel": stats_f["evaluations"] / (size * size),
     }
@@ -159,8 +161,8 @@ def main(argv=None):
                   f"forward+backward {case['forward_backward']['median_s'] * 1e3:7.1f} ms "
                   f"(CPU {case['forward']['cpu_median_s'] * 1e3:.0f} / {case['forward_backward']['cpu_median_s'] * 1e3:.0f} ms), "
                   f"{case['evaluations_per_pixel']:.0f} evaluations/pixel, "
-                  f"blend {case['forward_blend_evaluations_per_s_per_core'] / 1e9:.2f}e9 (fwd) "
-                  f"{case['backward_blend_evaluations_per_s_per_core'] / 1e9:.2f}e9 (bwd) evaluations/s/core",
+                  f"blend {case['forward_blend_evaluations_per_cpu_s'] / 1e9:.2f}e9 (fwd) "
+                  f"{case['backward_blend_evaluations_per_cpu_s'] / 1e9:.2f}e9 (bwd) evaluations per CPU second",
                   flush=True)
     result["peer"] = bench_peer(args.repeats)
     result["machine"]["load_average_after"] = load_average()

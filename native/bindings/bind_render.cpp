@@ -127,6 +127,13 @@ struct PyRenderer {
     t["blend_backward"] = ws.stats.blend_backward_s;
     t["project_backward"] = ws.stats.project_backward_s;
     d["seconds"] = t;
+    py::dict c;
+    c["project"] = ws.stats.project_cpu_s;
+    c["bin"] = ws.stats.bin_cpu_s;
+    c["blend"] = ws.stats.blend_cpu_s;
+    c["blend_backward"] = ws.stats.blend_backward_cpu_s;
+    c["project_backward"] = ws.stats.project_backward_cpu_s;
+    d["cpu_seconds"] = c;
     return d;
   }
 };

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <string>
 
 #include "core/errors.hpp"
@@ -18,13 +19,24 @@ namespace {
 
 std::string num(double v) { return std::to_string(v); }
 
-// Seconds since the previous call (or construction).
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Wall and process CPU seconds since the previous lap (or construction).
 struct StageClock {
   std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  double last_cpu = process_cpu_seconds();
+  double cpu = 0;  // CPU seconds of the last lap
   double lap() {
     const auto now = std::chrono::steady_clock::now();
+    const double now_cpu = process_cpu_seconds();
     const double s = std::chrono::duration<double>(now - last).count();
+    cpu = now_cpu - last_cpu;
     last = now;
+    last_cpu = now_cpu;
     return s;
   }
 };
@@ -101,13 +113,16 @@ void render_forward(const SplatSource* sources, int source_count, const Camera& 
   ws.splats.resize(rows);
   ws.tiles_touched.resize(rows);
   project_splats(ws.set, ws.camera, ws.grid, ws.sh_degree_cap, ws.threads, ws.splats.data(), ws.tiles_touched.data());
-  const double project_s = clock.lap();
+  const double project_s = clock.lap(), project_cpu_s = clock.cpu;
   bin_splats(ws.splats.data(), ws.tiles_touched.data(), rows, ws.grid, ws.threads, ws.bins);
   ws.stats = count_stats(ws);
   ws.stats.project_s = project_s;
+  ws.stats.project_cpu_s = project_cpu_s;
   ws.stats.bin_s = clock.lap();
+  ws.stats.bin_cpu_s = clock.cpu;
   blend_forward(ws, out);
   ws.stats.blend_s = clock.lap();
+  ws.stats.blend_cpu_s = clock.cpu;
   ws.has_forward = true;
 }
 
@@ -135,8 +150,10 @@ void render_backward(RenderWorkspace& ws, const float* v_rgb, const float* v_alp
   StageClock clock;
   blend_backward(ws, v_rgb, v_alpha);
   ws.stats.blend_backward_s = clock.lap();
+  ws.stats.blend_backward_cpu_s = clock.cpu;
   project_backward(ws, grads);
   ws.stats.project_backward_s = clock.lap();
+  ws.stats.project_backward_cpu_s = clock.cpu;
 }
 
 }  // namespace arapgs

@@ -39,9 +39,12 @@ struct RenderStats {
   uint64_t evaluations = 0;        // pixel-splat evaluations the compositing loop performed (forward)
   uint64_t tile_evaluations = 0;   // what evaluating every pixel of each binned tile would be (graphdeco)
   uint64_t backward_evaluations = 0;  // pixel-splat evaluations of the last backward pass
-  // Wall-clock seconds of each stage of the last passes.
+  // Wall-clock seconds of each stage of the last passes, and process CPU seconds (all threads; with
+  // more threads than free cores this includes OpenMP's spinning at barriers).
   double project_s = 0, bin_s = 0, blend_s = 0;              // forward
   double blend_backward_s = 0, project_backward_s = 0;       // backward
+  double project_cpu_s = 0, bin_cpu_s = 0, blend_cpu_s = 0;
+  double blend_backward_cpu_s = 0, project_backward_cpu_s = 0;
 };
 
 struct RenderWorkspace {

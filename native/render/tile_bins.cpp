@@ -14,6 +14,7 @@ void collect_visible(ProjectedSplat* splats, const uint32_t* tiles_touched, int6
   bins.entry_offset.resize(size_t(rows) + 1);
   bins.depth_order.resize(rows);
   bins.sort_keys.resize(rows);
+  bins.sort_rects.resize(rows);
   uint64_t total = 0;
   int64_t visible = 0;
   for (int64_t r = 0; r < rows; ++r) {
@@ -25,6 +26,7 @@ void collect_visible(ProjectedSplat* splats, const uint32_t* tiles_touched, int6
     std::memcpy(&bits, &splats[r].depth, sizeof bits);  // depth > 0: the bit pattern orders like the value
     bins.depth_order[visible] = uint32_t(r);
     bins.sort_keys[visible] = bits;
+    std::memcpy(&bins.sort_rects[visible], &splats[r].tile_x0, sizeof(uint64_t));
     ++visible;
   }
   bins.entry_offset[rows] = total;
@@ -40,8 +42,10 @@ void sort_by_depth(TileBins& bins) {
   const size_t n = size_t(bins.visible);
   bins.sort_keys_swap.resize(n);
   bins.sort_rows_swap.resize(n);
+  bins.sort_rects_swap.resize(n);
   uint32_t *keys = bins.sort_keys.data(), *rows = bins.depth_order.data();
   uint32_t *keys2 = bins.sort_keys_swap.data(), *rows2 = bins.sort_rows_swap.data();
+  uint64_t *rects = bins.sort_rects.data(), *rects2 = bins.sort_rects_swap.data();
   constexpr int kShift[3] = {0, 11, 22};
   for (int pass = 0; pass < 3; ++pass) {
     uint32_t count[2048] = {};
@@ -57,27 +61,33 @@ void sort_by_depth(TileBins& bins) {
       const uint32_t pos = count[(keys[i] >> shift) & 2047]++;
       keys2[pos] = keys[i];
       rows2[pos] = rows[i];
+      rects2[pos] = rects[i];
     }
     std::swap(keys, keys2);
     std::swap(rows, rows2);
+    std::swap(rects, rects2);
   }
-  if (rows != bins.depth_order.data()) std::memcpy(bins.depth_order.data(), rows, n * sizeof(uint32_t));
+  // three passes: the results are in the swap buffers
+  std::memcpy(bins.depth_order.data(), rows, n * sizeof(uint32_t));
+  std::memcpy(bins.sort_rects.data(), rects, n * sizeof(uint64_t));
   bins.depth_rank.resize(bins.rows);
   for (size_t i = 0; i < n; ++i) bins.depth_rank[bins.depth_order[i]] = uint32_t(i);
 }
 
+// Calls visit(render-local tile) for the tiles of a packed rectangle (4 x int16: x0, y0, x1, y1).
 template <class Visit>
-void for_each_tile(const ProjectedSplat& s, const TileGrid& grid, Visit&& visit) {
-  int k = 0;
-  for (int ty = s.tile_y0; ty < s.tile_y1; ++ty)
-    for (int tx = s.tile_x0; tx < s.tile_x1; ++tx) visit(local_tile(grid, tx, ty), k++);
+void for_each_tile(uint64_t packed, const TileGrid& grid, Visit&& visit) {
+  int16_t r[4];
+  std::memcpy(r, &packed, sizeof r);
+  for (int ty = r[1]; ty < r[3]; ++ty)
+    for (int tx = r[0]; tx < r[2]; ++tx) visit(local_tile(grid, tx, ty));
 }
 
 // Splits depth_order into `chunks` contiguous pieces; piece c is [chunk_begin(c), chunk_begin(c + 1)).
 int64_t chunk_begin(const TileBins& bins, int c, int chunks) { return bins.visible * c / chunks; }
 
 // Counting sort by tile, keeping depth order: counts per (chunk, tile), then each chunk's write cursor.
-void count_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, int threads, TileBins& bins) {
+void count_tiles(const TileGrid& grid, int chunks, int threads, TileBins& bins) {
   const int tiles = grid.count();
   bins.chunk_cursor.resize(size_t(chunks) * tiles);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
@@ -85,7 +95,7 @@ void count_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks,
     uint32_t* count = bins.chunk_cursor.data() + size_t(c) * tiles;
     std::fill(count, count + tiles, 0u);
     for (int64_t i = chunk_begin(bins, c, chunks); i < chunk_begin(bins, c + 1, chunks); ++i)
-      for_each_tile(splats[bins.depth_order[i]], grid, [count](int t, int) { ++count[t]; });
+      for_each_tile(bins.sort_rects[i], grid, [count](int t) { ++count[t]; });
   }
   bins.tile_start.resize(size_t(tiles) + 1);
   uint32_t start = 0;
@@ -101,7 +111,7 @@ void count_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks,
   bins.tile_start[tiles] = start;
 }
 
-void fill_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, int threads, TileBins& bins) {
+void fill_tiles(const TileGrid& grid, int chunks, int threads, TileBins& bins) {
   const int tiles = grid.count();
   bins.tile_splats.resize(bins.entries);
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
@@ -109,7 +119,7 @@ void fill_tiles(const ProjectedSplat* splats, const TileGrid& grid, int chunks, 
     uint32_t* cursor = bins.chunk_cursor.data() + size_t(c) * tiles;
     for (int64_t i = chunk_begin(bins, c, chunks); i < chunk_begin(bins, c + 1, chunks); ++i) {
       const uint32_t r = bins.depth_order[i];
-      for_each_tile(splats[r], grid, [&](int t, int) { bins.tile_splats[cursor[t]++] = r; });
+      for_each_tile(bins.sort_rects[i], grid, [&](int t) { bins.tile_splats[cursor[t]++] = r; });
     }
   }
 }
@@ -122,8 +132,8 @@ void bin_splats(ProjectedSplat* splats, const uint32_t* tiles_touched, int64_t r
   collect_visible(splats, tiles_touched, rows, bins);
   sort_by_depth(bins);
   const int chunks = std::max(1, std::min<int>(threads, int(bins.visible / 4096) + 1));
-  count_tiles(splats, grid, chunks, threads, bins);
-  fill_tiles(splats, grid, chunks, threads, bins);
+  count_tiles(grid, chunks, threads, bins);
+  fill_tiles(grid, chunks, threads, bins);
 }
 
 }  // namespace arapgs

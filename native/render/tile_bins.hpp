@@ -27,8 +27,10 @@ struct TileBins {
   Array<uint32_t> depth_order;    // (visible,) visible rows sorted by (depth, row)
   Array<uint32_t> depth_rank;     // (rows,) position of a visible row in depth_order (tile lists follow it)
 
-  // Scratch.
+  // Scratch: the visible splats' depth keys and tile rectangles, sorted along with depth_order so
+  // that the counting passes read them in order instead of gathering 64-byte records.
   Array<uint32_t> sort_keys, sort_keys_swap, sort_rows_swap;
+  Array<uint64_t> sort_rects, sort_rects_swap;  // tile_x0, tile_y0, tile_x1, tile_y1 as 4 x int16
   Array<uint32_t> chunk_cursor;   // (chunks * tiles,)
 
   // Tile t (render-local, row-major over grid.columns()) as tile_splats positions.
