@@ -8,8 +8,8 @@ Gaussians on surfaces (the shells of a few overlapping spheres and a back wall, 
 filled and pixels see a few surfaces), largest axis lognormal with median 0.024 R * sqrt(45k / N)
 (R: the scene radius; trained scenes with more Gaussians have smaller ones), strongly anisotropic
 (log-scale spread ~2.8 between the longest and shortest axes), opacities sigmoid(N(0.6, 2)), SH degree 3.
-Times are medians of `repeats` runs of whole calls through the Python API (workspace reused, as in an
-optimiser loop). The machine is shared, so medians are reported with the spread.
+Times are medians of `repeats` runs of whole calls through the Python API (workspace and output arrays
+reused, as in an optimiser loop). The machine is shared, so medians are reported with the spread.
 """
 
 import argparse
@@ -80,16 +80,16 @@ def bench_case(scene, n, size, threads, repeats):
     cam = bench_camera(size).to_camera(arap_gs)
     renderer = arap_gs.Renderer()
     v_rgb = np.random.default_rng(1).normal(size=(size, size, 3)).astype(np.float32)
-    renderer.render(scene, cam, threads=threads)  # first call allocates the workspace
-    renderer.backward(v_rgb)
-    forward = time_calls(lambda: renderer.render(scene, cam, threads=threads), repeats)
+    images = renderer.render(scene, cam, threads=threads)  # first call allocates the workspace
+    grads = renderer.backward(v_rgb)
+    forward = time_calls(lambda: renderer.render(scene, cam, threads=threads, out=images), repeats)
     stats_f = renderer.stats
     seconds_f = dict(stats_f["seconds"])
     cpu_f = dict(stats_f["cpu_seconds"])
 
     def both():
-        renderer.render(scene, cam, threads=threads)
-        renderer.backward(v_rgb)
+        renderer.render(scene, cam, threads=threads, out=images)
+        renderer.backward(v_rgb, out=grads)
 
     forward_backward = time_calls(both, repeats)
     stats = renderer.stats

@@ -239,6 +239,33 @@ def test_a_reused_renderer_gives_what_a_fresh_one_gives():
         np.testing.assert_array_equal(r.render(scene, cam)["rgb"], arap_gs.render(scene, cam)["rgb"])
 
 
+def test_outputs_can_be_reused():
+    scene, cam = real_like_scene(), CAM.to_camera(arap_gs)
+    w = np.random.default_rng(6).normal(size=(53, 71, 3)).astype(np.float32)
+    r = arap_gs.Renderer()
+    first = r.render(scene, cam, depth=True)
+    first_grads = r.backward(w)
+    want = {k: v.copy() for k, v in first.items()}
+    want_grads = {k: v.copy() for k, v in first_grads.items()}
+    r.render(single_gaussian((0, 0, 4)), cam, depth=True)  # something else in between
+    again = r.render(scene, cam, depth=True, out=first)
+    grads = r.backward(w, out=first_grads)
+    for key in want:
+        assert again[key] is first[key]
+        np.testing.assert_array_equal(again[key], want[key])
+    for key in want_grads:
+        assert grads[key] is first_grads[key]
+        np.testing.assert_array_equal(grads[key], want_grads[key])
+    with pytest.raises(ValueError, match=r"out\['rgb'\]"):
+        r.render(scene, cam, rect=(0, 0, 10, 10), out=first)
+    with pytest.raises(ValueError, match="out: has no 'depth'"):
+        r.render(scene, cam, depth=True, out={"rgb": first["rgb"], "alpha": first["alpha"]})
+    with pytest.raises(ValueError, match="out"):
+        r.render(scene, cam, out=[first["rgb"]])
+    with pytest.raises(ValueError, match=r"out\['means'\]"):
+        r.backward(w, out={**first_grads, "means": first_grads["means"].astype(np.float64)})
+
+
 def test_non_finite_gaussians_are_skipped():
     d = ref.rounded(ref.random_scene(np.random.default_rng(4), 50, 0))
     cam = ref.look_at((0, 0, 0), (0, 0, 4), (0, -1, 0), 40, 30, 50).to_camera(arap_gs)

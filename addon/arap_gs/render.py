@@ -64,7 +64,7 @@ class Renderer:
         self._native = core().Renderer()
 
     def render(self, scene, camera, background=(0.0, 0.0, 0.0), width=None, height=None, rect=None,
-               depth=False, sh_degree=None, subset=None, threads=0):
+               depth=False, sh_degree=None, subset=None, threads=0, out=None):
         """Renders ``scene`` seen by ``camera``; returns {'rgb', 'alpha'[, 'depth']}.
 
         background  three floats, linear RGB
@@ -75,6 +75,8 @@ class Renderer:
         sh_degree   use SH bands up to this degree (default: all the scene has)
         subset      (K,) indices of the Gaussians to render (gradients then have K rows)
         threads     OpenMP threads (0: the default)
+        out         a dict returned by an earlier call with the same image size: its arrays are
+                    overwritten and returned (saves allocating fresh memory in a loop)
         """
         if not isinstance(scene, core().Scene):
             raise ValueError(f"scene: expected an arap_gs.Scene, got {type(scene).__name__}")
@@ -82,14 +84,17 @@ class Renderer:
         _check_camera(camera)
         return self._native.forward(
             scene, camera, _background(background), _rect(rect), bool(depth),
-            _sh_degree(sh_degree), _subset(subset, scene.count), _threads(threads))
+            _sh_degree(sh_degree), _subset(subset, scene.count), _threads(threads), _out(out))
 
-    def backward(self, v_rgb, v_alpha=None):
-        """Gradients of the last render's loss; see the module docstring for the shapes."""
+    def backward(self, v_rgb, v_alpha=None, out=None):
+        """Gradients of the last render's loss; see the module docstring for the shapes.
+
+        ``out``: a dict returned by an earlier call for as many Gaussians, whose arrays are overwritten.
+        """
         v_rgb = _float_array(v_rgb, "v_rgb")
         if v_alpha is not None:
             v_alpha = _float_array(v_alpha, "v_alpha")
-        return self._native.backward(v_rgb, v_alpha)
+        return self._native.backward(v_rgb, v_alpha, _out(out))
 
     @property
     def stats(self):
@@ -172,6 +177,12 @@ def _threads(value):
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
         raise ValueError(f"threads: expected an integer >= 0, got {value!r}")
     return int(value)
+
+
+def _out(value):
+    if value is not None and not isinstance(value, dict):
+        raise ValueError(f"out: expected a dict returned by an earlier call, got {type(value).__name__}")
+    return value
 
 
 def _float_array(value, name):

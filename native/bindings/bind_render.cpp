@@ -26,6 +26,26 @@ void check_image_shape(const py::array& a, const char* name, py::ssize_t h, py::
                      shape_string(a));
 }
 
+// out[key] when `out` (a dict from an earlier call) is given, checked to be a writable C-contiguous float32
+// array of `shape`; else a new array. Reusing arrays spares the slow first touch of fresh memory.
+py::array_t<float> output_array(const py::object& out, const char* key, std::vector<py::ssize_t> shape) {
+  if (out.is_none()) return py::array_t<float>(shape);
+  const py::dict d = out.cast<py::dict>();
+  if (!d.contains(key)) throw InputError(std::string("out: has no '") + key + "' array");
+  const py::object item = d[key];
+  py::array a = py::array::ensure(item);
+  bool ok = a && a.dtype().is(py::dtype::of<float>()) && (a.flags() & py::array::c_style) && a.writeable() &&
+            a.ndim() == py::ssize_t(shape.size());
+  for (size_t i = 0; ok && i < shape.size(); ++i) ok = a.shape(i) == shape[i];
+  if (!ok) {
+    std::string want = "(";
+    for (size_t i = 0; i < shape.size(); ++i) want += (i ? ", " : "") + std::to_string(shape[i]);
+    throw InputError(std::string("out['") + key + "']: expected a writable C-contiguous float32 array of shape " +
+                     want + (shape.size() == 1 ? ",)" : ")"));
+  }
+  return py::array_t<float>(a);
+}
+
 // Holds the workspace while a call computes (with the GIL released): a second thread using the same
 // Renderer gets an error instead of a corrupted workspace.
 struct BusyGuard {
@@ -48,7 +68,7 @@ struct PyRenderer {
 
   py::dict forward(std::shared_ptr<Scene> s, const Camera& camera, std::array<float, 3> background,
                    std::optional<std::array<int, 4>> rect_xyxy, bool depth, int sh_degree,
-                   std::optional<CArray<int64_t>> subset_rows, int threads) {
+                   std::optional<CArray<int64_t>> subset_rows, int threads, py::object out_arrays) {
     BusyGuard guard(busy);
     RenderOptions o;
     for (int c = 0; c < 3; ++c) o.background[c] = background[c];
@@ -62,11 +82,12 @@ struct PyRenderer {
     if (subset_rows) check_shape(*subset_rows, "subset", -1, 0);
     const PixelRect r = render_rect(camera, o);
     const py::ssize_t h = r.height(), w = r.width();
-    py::array_t<float> rgb({h, w, py::ssize_t(3)}), alpha({h, w});
+    py::array_t<float> rgb = output_array(out_arrays, "rgb", {h, w, 3});
+    py::array_t<float> alpha = output_array(out_arrays, "alpha", {h, w});
     py::object depth_out = py::none();
     RenderTargets out{rgb.mutable_data(), alpha.mutable_data(), nullptr};
     if (depth) {
-      py::array_t<float> d({h, w});
+      py::array_t<float> d = output_array(out_arrays, "depth", {h, w});
       out.depth = d.mutable_data();
       depth_out = d;
     }
@@ -86,14 +107,18 @@ struct PyRenderer {
     return result;
   }
 
-  py::dict backward(CArray<float> v_rgb, std::optional<CArray<float>> v_alpha) {
+  py::dict backward(CArray<float> v_rgb, std::optional<CArray<float>> v_alpha, py::object out_arrays) {
     BusyGuard guard(busy);
     if (!ws.has_forward) throw InputError("backward: call forward first");
     check_image_shape(v_rgb, "v_rgb", rect.height(), rect.width(), 3);
     if (v_alpha) check_image_shape(*v_alpha, "v_alpha", rect.height(), rect.width(), 0);
     const py::ssize_t n = source.count, m = 3 * source.rest_per_channel();
-    py::array_t<float> means({n, py::ssize_t(3)}), log_scales({n, py::ssize_t(3)}), rotations({n, py::ssize_t(4)}),
-        opacity({n}), f_dc({n, py::ssize_t(3)}), f_rest({n, m});
+    py::array_t<float> means = output_array(out_arrays, "means", {n, 3});
+    py::array_t<float> log_scales = output_array(out_arrays, "log_scales", {n, 3});
+    py::array_t<float> rotations = output_array(out_arrays, "rotations", {n, 4});
+    py::array_t<float> opacity = output_array(out_arrays, "opacity", {n});
+    py::array_t<float> f_dc = output_array(out_arrays, "f_dc", {n, 3});
+    py::array_t<float> f_rest = output_array(out_arrays, "f_rest", {n, m});
     SplatGradients g{means.mutable_data(), log_scales.mutable_data(), rotations.mutable_data(),
                      opacity.mutable_data(), f_dc.mutable_data(), f_rest.mutable_data()};
     const float* va = v_alpha ? v_alpha->data() : nullptr;
@@ -147,8 +172,11 @@ void bind_render(py::module_& m) {
       .def("forward", &PyRenderer::forward, py::arg("scene"), py::arg("camera"),
            py::arg("background") = std::array<float, 3>{0, 0, 0}, py::arg("rect") = py::none(),
            py::arg("depth") = false, py::arg("sh_degree") = 3, py::arg("subset") = py::none(), py::arg("threads") = 0,
-           "Renders; returns {'rgb': (h,w,3), 'alpha': (h,w)[, 'depth': (h,w)]} float32 over the rect.")
+           py::arg("out") = py::none(),
+           "Renders; returns {'rgb': (h,w,3), 'alpha': (h,w)[, 'depth': (h,w)]} float32 over the rect "
+           "(into the arrays of `out`, a dict from an earlier call, when given).")
       .def("backward", &PyRenderer::backward, py::arg("v_rgb"), py::arg("v_alpha") = py::none(),
+           py::arg("out") = py::none(),
            "Gradients of the last forward: dict of arrays shaped like the scene's attributes "
            "(rows of `subset` when one was given).")
       .def_property_readonly("stats", &PyRenderer::stats, "Counters of the last forward/backward.");

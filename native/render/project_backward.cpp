@@ -47,7 +47,7 @@ struct ParamGrad {
   Vector4d quat = Vector4d::Zero();
   double logit = 0;
   double f_dc[3] = {0, 0, 0};
-  double f_rest[3 * (kMaxShCoeffs - 1)] = {};
+  double f_rest[3 * (kMaxShCoeffs - 1)];  // colour_backward writes the source's 3M entries
 };
 
 // Colour: SH coefficients and, through the view direction, the mean.
@@ -64,7 +64,9 @@ void colour_backward(const GaussianParams& p, const ProjectionCamera& cam, int d
   for (int ch = 0; ch < 3; ++ch) {
     const double v = raw[ch] + 0.5 < 0 ? 0.0 : v_rgb[ch];  // clamped at 0: no gradient
     out.f_dc[ch] = basis[0] * v;
-    for (int k = 1; k < used; ++k) out.f_rest[ch * p.rest_per_channel + k - 1] = basis[k] * v;
+    double* rest = out.f_rest + ch * p.rest_per_channel;
+    for (int k = 1; k < used; ++k) rest[k - 1] = basis[k] * v;
+    for (int k = used - 1; k < p.rest_per_channel; ++k) rest[k] = 0;  // bands above the render's degree
     for (int k = 1; k < used; ++k) {
       const double coef = p.f_rest[ch * p.rest_per_channel + k - 1] * v;
       v_dir += coef * Vector3d(d_basis[k][0], d_basis[k][1], d_basis[k][2]);
@@ -122,6 +124,19 @@ void geometry_backward(const SplatGeometry& g, const ProjectionCamera& cam, cons
   out.quat = quaternion_backward(g, v_R);
 }
 
+// A culled row: zero gradients.
+void write_zero_row(int64_t r, int rest_width, const SplatGradients& out) {
+  auto zero = [r](float* dst, int n) {
+    if (dst) std::fill(dst + r * n, dst + (r + 1) * n, 0.f);
+  };
+  zero(out.v_means, 3);
+  zero(out.v_log_scales, 3);
+  zero(out.v_rotations, 4);
+  zero(out.v_opacity, 1);
+  zero(out.v_f_dc, 3);
+  zero(out.v_f_rest, rest_width);
+}
+
 void write_row(const ParamGrad& g, int64_t r, int rest_width, const SplatGradients& out) {
   auto put = [r](float* dst, const double* src, int n) {
     if (dst)
@@ -160,7 +175,10 @@ void project_backward(const RenderWorkspace& ws, const SplatGradients* grads) {
 #pragma omp parallel for num_threads(ws.threads) schedule(dynamic, 256)
     for (int64_t r = 0; r < src.count; ++r) {
       const int64_t row = offset + r;
-      write_row(ws.tiles_touched[row] ? row_backward(ws, src, r, row) : ParamGrad{}, r, rest_width, out);
+      if (ws.tiles_touched[row])
+        write_row(row_backward(ws, src, r, row), r, rest_width, out);
+      else
+        write_zero_row(r, rest_width, out);
     }
   }
 }
