@@ -156,7 +156,7 @@ ParamGrad row_backward(const RenderWorkspace& ws, const SplatSource& src, int64_
   SplatGeometry g;
   project_geometry(p, ws.camera, g);  // succeeded in the forward pass: the row was binned
   const Grad2D v2 = sum_entries(ws, row);
-  const double o = 1.0 / (1.0 + std::exp(-p.logit));
+  const double o = sigmoid(p.logit);
   out.logit = v2.opacity * o * (1 - o);
   colour_backward(p, ws.camera, std::min(src.sh_degree, ws.sh_degree_cap), v2.rgb, out);
   geometry_backward(g, ws.camera, v2, out);

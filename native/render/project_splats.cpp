@@ -44,7 +44,7 @@ bool splat_tile_rect(double mx, double my, int radius, const TileGrid& grid, Pro
 // The box outside which opacity * exp(power) < 1/255: the ellipse d^T conic d <= 2 ln(255 o) has half
 // widths sqrt(2 ln(255 o) cov2d_xx), sqrt(... cov2d_yy). A small margin covers float rounding.
 void alpha_extent(const SplatGeometry& g, double opacity, ProjectedSplat& out) {
-  const double k2 = 2.0 * std::log(opacity / raster::kAlphaMin) + 1e-3;
+  const double k2 = 2.0 * std::log(float(opacity / raster::kAlphaMin)) + 1e-3;  // a bound: float log suffices
   out.extent_x = float(std::sqrt(k2 * g.cov2d(0, 0)) * (1 + 1e-4) + 1e-3);
   out.extent_y = float(std::sqrt(k2 * g.cov2d(1, 1)) * (1 + 1e-4) + 1e-3);
 }
@@ -62,7 +62,7 @@ uint32_t project_one(const GaussianParams& p, const ProjectionCamera& cam, const
                      ProjectedSplat& out) {
   SplatGeometry g;
   if (!project_geometry(p, cam, g)) return 0;
-  const double opacity = 1.0 / (1.0 + std::exp(-p.logit));
+  const double opacity = sigmoid(p.logit);
   if (!(opacity >= raster::kAlphaMin)) return 0;  // alpha <= opacity < 1/255 everywhere: never drawn
   const double mx = g.uv.x() - 0.5, my = g.uv.y() - 0.5;
   if (!splat_tile_rect(mx, my, splat_radius(g.cov2d, g.det), grid, out)) return 0;

@@ -72,6 +72,9 @@ struct SplatGeometry {
 // Fills `g`; false when the Gaussian is culled (camera z <= 0.2, det <= 0, or a non-finite value).
 bool project_geometry(const GaussianParams& p, const ProjectionCamera& cam, SplatGeometry& g);
 
+// Opacity of a logit (float exp: the logits are float).
+double sigmoid(double logit);
+
 // Rotation matrix of a unit quaternion (w, x, y, z).
 Eigen::Matrix3d quaternion_matrix(const Eigen::Vector4d& q);
 
