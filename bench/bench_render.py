@@ -9,7 +9,9 @@ filled and pixels see a few surfaces), largest axis lognormal with median 0.024 
 (R: the scene radius; trained scenes with more Gaussians have smaller ones), strongly anisotropic
 (log-scale spread ~2.8 between the longest and shortest axes), opacities sigmoid(N(0.6, 2)), SH degree 3.
 Times are medians of `repeats` runs of whole calls through the Python API (workspace and output arrays
-reused, as in an optimiser loop). The machine is shared, so medians are reported with the spread.
+reused, as in an optimiser loop). The machine is shared, so medians are reported with the spread, the process CPU time
+and the load average. With other work on the cores, OMP_WAIT_POLICY=passive (threads sleep at barriers
+instead of spinning) is markedly faster for 2 threads.
 """
 
 import argparse
@@ -149,7 +151,8 @@ def main(argv=None):
     sizes = [512] if args.quick else [512, 1024]
     result = {
         "benchmark": "render", "machine": {"cpus": os.cpu_count(), "load_average_before": load_average(),
-                                           "python": platform.python_version()},
+                                           "python": platform.python_version(),
+                                           "OMP_WAIT_POLICY": os.environ.get("OMP_WAIT_POLICY")},
         "threads": args.threads, "repeats": args.repeats, "cases": [],
     }
     for n in counts:

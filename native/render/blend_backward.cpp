@@ -95,7 +95,9 @@ SplatGrad2D visit_splat(const ProjectedSplat& s, int j, const TileFrame& f, Back
   for (int ly = span.ly0; ly <= span.ly1; ++ly) {
     const float dy = float(f.y0 + ly) - s.my;
     for (int lx = span.lx0 / kLanes * kLanes; lx <= span.lx1; lx += kLanes) {
-      visit_lanes(lanes, ly * raster::kTile + lx, float(f.x0 + lx), dy, P, acc);
+      const int p = ly * raster::kTile + lx;
+      if (!simd::any(lanes.index <= simd::load(P.last + p))) continue;  // in front of it all have stopped
+      visit_lanes(lanes, p, float(f.x0 + lx), dy, P, acc);
       evals += kLanes;
     }
   }

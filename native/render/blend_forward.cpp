@@ -61,19 +61,25 @@ void composite_lanes(const SplatLanes& s, int p, float x0, float dy, ForwardPixe
   store(P.last + p, take ? s.index : load(P.last + p));
 }
 
-// Composites one splat into the rows and 8-pixel halves of the tile its alpha box covers.
+// Composites one splat into the rows and 8-pixel halves of the tile its alpha box covers, skipping
+// halves whose pixels have all finished. Returns the 8-pixel groups evaluated times 8.
 template <bool kDepth>
 uint64_t composite_splat(const ProjectedSplat& s, int j, const TileFrame& f, ForwardPixels& P) {
   const SplatSpan span = splat_span(s, f);
   if (span.empty()) return 0;
   const SplatLanes lanes = splat_lanes(s, j);
   const int lx0 = span.lx0 / kLanes * kLanes;
+  uint64_t evaluations = 0;
   for (int ly = span.ly0; ly <= span.ly1; ++ly) {
     const float dy = float(f.y0 + ly) - s.my;
-    for (int lx = lx0; lx <= span.lx1; lx += kLanes)
-      composite_lanes<kDepth>(lanes, ly * raster::kTile + lx, float(f.x0 + lx), dy, P);
+    for (int lx = lx0; lx <= span.lx1; lx += kLanes) {
+      const int p = ly * raster::kTile + lx;
+      if (!simd::any(simd::load(P.T + p) > 0.f)) continue;
+      composite_lanes<kDepth>(lanes, p, float(f.x0 + lx), dy, P);
+      evaluations += kLanes;
+    }
   }
-  return uint64_t(span.ly1 - span.ly0 + 1) * uint64_t(span.lx1 / kLanes - lx0 / kLanes + 1) * kLanes;
+  return evaluations;
 }
 
 constexpr int kBatch = 64;       // splats gathered at a time: a tile often finishes long before its list ends
