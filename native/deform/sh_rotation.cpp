@@ -94,23 +94,30 @@ const BandSampler<7>& sampler3() {
   return s;
 }
 
-// s'_c = A^-1 B s_c for the three channels of one band.
+// s'_c = A^-1 (B s_c) for the three channels of one band: B s_c is the
+// original band evaluated at the rotated sample directions R^T d_j.
 template <int N, class Basis>
 void rotate_band(const BandSampler<N>& smp, Basis basis, const Eigen::Matrix3d& R, int per_channel, int offset,
                  float* coeffs) {
-  Eigen::Matrix<double, N, N> B;
+  double t[3][N], s[3][N];
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < N; ++k) s[c][k] = coeffs[c * per_channel + offset + k];
   for (int j = 0; j < N; ++j) {
     double y[N];
     basis(R.transpose() * smp.dirs[j], y);
-    for (int k = 0; k < N; ++k) B(j, k) = y[k];
+    for (int c = 0; c < 3; ++c) {
+      double acc = 0;
+      for (int k = 0; k < N; ++k) acc += y[k] * s[c][k];
+      t[c][j] = acc;
+    }
   }
-  const Eigen::Matrix<double, N, N> M = smp.a_inv * B;
   for (int c = 0; c < 3; ++c) {
-    float* s = coeffs + c * per_channel + offset;
-    Eigen::Matrix<double, N, 1> v;
-    for (int k = 0; k < N; ++k) v[k] = s[k];
-    const Eigen::Matrix<double, N, 1> r = M * v;
-    for (int k = 0; k < N; ++k) s[k] = static_cast<float>(r[k]);
+    float* out = coeffs + c * per_channel + offset;
+    for (int k = 0; k < N; ++k) {
+      double acc = 0;
+      for (int j = 0; j < N; ++j) acc += smp.a_inv(k, j) * t[c][j];
+      out[k] = static_cast<float>(acc);
+    }
   }
 }
 
