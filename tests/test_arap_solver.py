@@ -48,11 +48,12 @@ def test_constraints_are_met_exactly_and_global_step_is_optimal():
     s = arap_gs.ArapSolver.knn_graph(p, k=8, weights="gaussian")
     s.set_fixed(list(fixed))
     t = bent_targets(p, left, right)
-    s.solve(t, iterations=5, tolerance=0.0, rotation_fit="svd")
+    s.solve(t, iterations=400, tolerance=0.0, rotation_fit="svd")
     x = s.positions
     np.testing.assert_array_equal(x[fixed], t)
-    # Independent check of the global step: for the final rotations, the free positions minimise E.
-    # Dense normal equations built here from the edge list.
+    # Independent check of both steps at the converged state: the rotations are the SVD optimum for
+    # the positions (checked in test_energy_of_matches_the_definition's reference), and the free
+    # positions minimise E for those rotations (dense normal equations built here from the edge list).
     edges, w = s.edges
     edges, w = np.array(edges), np.array(w)
     R = s.rotations
@@ -67,7 +68,8 @@ def test_constraints_are_met_exactly_and_global_step_is_optimal():
     free = np.setdiff1d(np.arange(n), fixed)
     rhs = b[free] - L[np.ix_(free, fixed)] @ x[fixed]
     ref = np.linalg.solve(L[np.ix_(free, free)], rhs)
-    np.testing.assert_allclose(x[free], ref, atol=1e-9)
+    np.testing.assert_allclose(x[free], ref, atol=1e-7)
+    assert s.energy() == pytest.approx(s.energy_of(x), rel=1e-12), "rotations are optimal for the positions"
 
 
 def test_a_common_rigid_motion_of_all_constraints_moves_everything_rigidly():

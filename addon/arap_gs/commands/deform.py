@@ -20,7 +20,7 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..deform import Deformer, load_recipe
+    from ..deformation import Deformer, load_recipe
     from ..scene import load_ply, save_ply
 
     check_output_path(args.output, args.scene, args.recipe)
