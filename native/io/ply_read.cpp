@@ -128,34 +128,51 @@ T load_value(const char* p, bool swap) {
   return v;
 }
 
-template <class T>
-void decode_column(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c,
-                   bool swap) {
+// Returns whether any converted (standard) value was NaN or Inf: a cheap
+// screen on the exponent bits, so clean files skip the detailed check.
+template <class T, bool ToFloat, bool Swap>
+bool decode_column(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c) {
   const char* src = rows + c.src_offset;
+  uint32_t nonfinite = 0;
   for (int64_t i = i0; i < i1; ++i) {
-    T v = load_value<T>(src + static_cast<size_t>(i) * row_bytes, swap);
+    const T v = load_value<T>(src + static_cast<size_t>(i) * row_bytes, Swap);
     uint8_t* d = c.dst + static_cast<size_t>(i) * c.dst_stride;
-    if (c.to_float) {
-      float f = static_cast<float>(v);
+    if constexpr (ToFloat) {
+      const float f = static_cast<float>(v);
+      uint32_t bits;
+      std::memcpy(&bits, &f, sizeof bits);
+      nonfinite |= (bits & 0x7f800000u) == 0x7f800000u;
       std::memcpy(d, &f, sizeof f);
     } else {
       std::memcpy(d, &v, sizeof v);
     }
   }
+  return nonfinite != 0;
 }
 
-void decode_rows(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c,
+template <class T>
+bool decode_typed(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c, bool swap) {
+  if (c.to_float) {
+    return swap ? decode_column<T, true, true>(rows, row_bytes, i0, i1, c)
+                : decode_column<T, true, false>(rows, row_bytes, i0, i1, c);
+  }
+  return swap ? decode_column<T, false, true>(rows, row_bytes, i0, i1, c)
+              : decode_column<T, false, false>(rows, row_bytes, i0, i1, c);
+}
+
+bool decode_rows(const char* rows, size_t row_bytes, int64_t i0, int64_t i1, const ColumnBinding& c,
                  bool swap) {
   switch (c.src_type) {
-    case ScalarType::Int8: return decode_column<int8_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::UInt8: return decode_column<uint8_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::Int16: return decode_column<int16_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::UInt16: return decode_column<uint16_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::Int32: return decode_column<int32_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::UInt32: return decode_column<uint32_t>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::Float32: return decode_column<float>(rows, row_bytes, i0, i1, c, swap);
-    case ScalarType::Float64: return decode_column<double>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Int8: return decode_typed<int8_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt8: return decode_typed<uint8_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Int16: return decode_typed<int16_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt16: return decode_typed<uint16_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Int32: return decode_typed<int32_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::UInt32: return decode_typed<uint32_t>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Float32: return decode_typed<float>(rows, row_bytes, i0, i1, c, swap);
+    case ScalarType::Float64: return decode_typed<double>(rows, row_bytes, i0, i1, c, swap);
   }
+  return false;
 }
 
 void check_binary_size(const PlyElementDecl& v, size_t available, const std::string& path) {
@@ -168,17 +185,20 @@ void check_binary_size(const PlyElementDecl& v, size_t available, const std::str
 }
 
 // Rows are decoded in blocks that fit in cache: every property of a block,
-// then the next block, so the file is streamed once.
-void decode_binary(const char* rows, const PlyElementDecl& v, const std::vector<ColumnBinding>& cols,
+// then the next block, so the file is streamed once. Returns whether any
+// standard value may be non-finite.
+bool decode_binary(const char* rows, const PlyElementDecl& v, const std::vector<ColumnBinding>& cols,
                    bool swap) {
   const size_t row_bytes = v.row_bytes();
   const int64_t block = 2048;
   const int64_t nblocks = (v.count + block - 1) / block;
-#pragma omp parallel for schedule(static)
+  int suspicious = 0;
+#pragma omp parallel for schedule(static) reduction(| : suspicious)
   for (int64_t b = 0; b < nblocks; ++b) {
     const int64_t i0 = b * block, i1 = std::min(v.count, i0 + block);
-    for (const auto& c : cols) decode_rows(rows, row_bytes, i0, i1, c, swap);
+    for (const auto& c : cols) suspicious |= decode_rows(rows, row_bytes, i0, i1, c, swap) ? 1 : 0;
   }
+  return suspicious != 0;
 }
 
 class AsciiCursor {
@@ -323,8 +343,9 @@ GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, P
   scene.allocate(v.count, schema.sh_degree, schema.has_normals);
   const auto cols = bind_columns(v, scene);
   const char* body = file.data() + h.data_offset;
+  bool suspicious = true;  // ASCII: always run the detailed check
   if (h.format == PlyFormat::Ascii) decode_ascii(body, file.data() + file.size(), v, cols, path);
-  else decode_binary(body, v, cols, h.format == PlyFormat::BinaryBigEndian);
+  else suspicious = decode_binary(body, v, cols, h.format == PlyFormat::BinaryBigEndian);
 
   scene.layout.header_lines = h.header_lines;
   for (const auto& p : v.properties) scene.layout.vertex_properties.push_back({p.name, p.type});
@@ -332,7 +353,7 @@ GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, P
 
   PlyReadInfo info;
   info.format = format_name(h.format);
-  handle_nonfinite(scene, options, path, info);
+  if (suspicious) handle_nonfinite(scene, options, path, info);
   if (info_out) *info_out = info;
   return scene;
 }

@@ -95,17 +95,28 @@ T read_as(const OutputColumn& c, int64_t i) {
   return v;
 }
 
-void encode_value(const OutputColumn& c, int64_t i, uint8_t* out) {
-  if (!c.from_float) {
-    std::memcpy(out, c.src + static_cast<size_t>(i) * c.src_stride, scalar_size(c.type));
-    return;
+// Copies one column of rows [i0, i1) into interleaved rows: a tight loop per
+// column type, like the reader's decode.
+template <class Src, class Dst>
+void encode_column(const OutputColumn& c, int64_t i0, int64_t i1, uint8_t* rows, size_t row_bytes, size_t offset) {
+  for (int64_t i = i0; i < i1; ++i) {
+    Src v;
+    std::memcpy(&v, c.src + static_cast<size_t>(i) * c.src_stride, sizeof v);
+    const Dst d = static_cast<Dst>(v);
+    std::memcpy(rows + static_cast<size_t>(i - i0) * row_bytes + offset, &d, sizeof d);
   }
-  if (c.type == ScalarType::Float64) {
-    double d = read_as<double>(c, i);
-    std::memcpy(out, &d, sizeof d);
-  } else {
-    std::memcpy(out, c.src + static_cast<size_t>(i) * c.src_stride, sizeof(float));
-  }
+}
+
+void encode_raw(const OutputColumn& c, int64_t i0, int64_t i1, uint8_t* rows, size_t row_bytes, size_t offset) {
+  const size_t n = scalar_size(c.type);
+  for (int64_t i = i0; i < i1; ++i)
+    std::memcpy(rows + static_cast<size_t>(i - i0) * row_bytes + offset, c.src + static_cast<size_t>(i) * c.src_stride, n);
+}
+
+void encode_rows(const OutputColumn& c, int64_t i0, int64_t i1, uint8_t* rows, size_t row_bytes, size_t offset) {
+  if (!c.from_float) return encode_raw(c, i0, i1, rows, row_bytes, offset);
+  if (c.type == ScalarType::Float64) return encode_column<float, double>(c, i0, i1, rows, row_bytes, offset);
+  return encode_column<float, float>(c, i0, i1, rows, row_bytes, offset);
 }
 
 void write_binary_body(const GaussianScene& s, const std::vector<OutputColumn>& cols, AtomicFile& f) {
@@ -116,15 +127,18 @@ void write_binary_body(const GaussianScene& s, const std::vector<OutputColumn>& 
     row_bytes += scalar_size(c.type);
   }
   const int64_t chunk = std::max<int64_t>(1, (8 << 20) / std::max<size_t>(row_bytes, 1));
+  const int64_t block = 1024;  // rows per cache-sized piece of a chunk
   Array<uint8_t> buf(static_cast<size_t>(chunk) * row_bytes);
-  for (int64_t i0 = 0; i0 < s.count; i0 += chunk) {
-    const int64_t i1 = std::min(s.count, i0 + chunk);
+  for (int64_t c0 = 0; c0 < s.count; c0 += chunk) {
+    const int64_t c1 = std::min(s.count, c0 + chunk);
+    const int64_t nblocks = (c1 - c0 + block - 1) / block;
 #pragma omp parallel for schedule(static)
-    for (int64_t i = i0; i < i1; ++i) {
-      uint8_t* row = buf.data() + static_cast<size_t>(i - i0) * row_bytes;
-      for (size_t k = 0; k < cols.size(); ++k) encode_value(cols[k], i, row + offsets[k]);
+    for (int64_t b = 0; b < nblocks; ++b) {
+      const int64_t i0 = c0 + b * block, i1 = std::min(c1, i0 + block);
+      uint8_t* rows = buf.data() + static_cast<size_t>(i0 - c0) * row_bytes;
+      for (size_t k = 0; k < cols.size(); ++k) encode_rows(cols[k], i0, i1, rows, row_bytes, offsets[k]);
     }
-    f.write(buf.data(), static_cast<size_t>(i1 - i0) * row_bytes);
+    f.write(buf.data(), static_cast<size_t>(c1 - c0) * row_bytes);
   }
 }
 
