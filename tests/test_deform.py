@@ -285,6 +285,11 @@ def test_scene_and_output_errors():
     scene = bar_scene(100)
     with pytest.raises(ValueError, match="the edit region contains 0 Gaussians"):
         arap_gs.deform(scene, {"region": {"box_min": [5, 5, 5], "box_max": [6, 6, 6]}})
+    broken = scene.copy()
+    m = broken.means
+    m[3, 1] = np.nan
+    with pytest.raises(ValueError, match="1 position values in the edit region are NaN or Inf"):
+        arap_gs.deform(broken, {"nodes": 50})
     d = arap_gs.Deformer(scene, {"nodes": 50})
     d.solve()
     with pytest.raises(ValueError, match="apply: output scene has 10 Gaussians"):

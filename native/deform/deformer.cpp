@@ -94,6 +94,12 @@ std::vector<int64_t> Deformer::select_region() const {
     }
     ids.push_back(i);
   }
+  int64_t nonfinite = 0;
+  for (int64_t i : ids)
+    for (int a = 0; a < 3; ++a) nonfinite += !std::isfinite(s.means[3 * i + a]) ? 1 : 0;
+  if (nonfinite)
+    throw InputError("deform: " + std::to_string(nonfinite) + " position values in the edit region are NaN or Inf; "
+                     "load the scene with drop_nonfinite=True");
   if (ids.size() < 2)
     throw InputError("deform: the edit region contains " + std::to_string(ids.size()) +
                      " Gaussians; it needs at least 2 (check region.box_min / box_max against the scene bounds)");
