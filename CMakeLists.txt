@@ -36,4 +36,5 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+enable_testing()
 add_subdirectory(native)

@@ -24,3 +24,13 @@ set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+
+if(ARAPGS_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(arapgs_native_tests ${_test_sources})
+  target_link_libraries(arapgs_native_tests PRIVATE arapgs_deform arapgs_io arapgs_spatial arapgs_core
+                        GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(arapgs_native_tests)
+endif()

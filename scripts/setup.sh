@@ -32,7 +32,13 @@ arapgs_build() {
     echo "setup: configuring $build" >&2
     cmake -S "$ARAPGS_ROOT" -B "$build" -DPython3_EXECUTABLE="$PYTHON" -DCMAKE_BUILD_TYPE=Release >&2
   fi
-  cmake --build "$build" -j"$(nproc)" >&2
+  # The build log is shown only when something goes wrong.
+  local log="$build/build.log"
+  if ! cmake --build "$build" -j"$(nproc)" > "$log" 2>&1; then
+    cat "$log" >&2
+    echo "setup: the build failed (log: $log)" >&2
+    return 1
+  fi
 }
 
 arapgs_install_packages
