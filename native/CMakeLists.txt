@@ -12,6 +12,18 @@ endfunction()
 arapgs_area(core)
 arapgs_area(io)
 target_link_libraries(arapgs_io PUBLIC arapgs_core)
+arapgs_area(camera)
+target_link_libraries(arapgs_camera PUBLIC arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(metrics)
+target_link_libraries(arapgs_metrics PUBLIC arapgs_camera arapgs_core)
+# Image I/O is optional: OpenImageIO's CMake config is broken on Debian 12
+# without OpenCV headers, so it is found through its pkg-config file.
+if(ARAPGS_WITH_IMAGES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  arapgs_area(image)
+  target_link_libraries(arapgs_image PUBLIC arapgs_core PRIVATE PkgConfig::OpenImageIO)
+endif()
 #arapgs_area(spatial)
 #target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
 #arapgs_area(deform)
@@ -19,7 +31,13 @@ target_link_libraries(arapgs_io PUBLIC arapgs_core)
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_io arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_metrics arapgs_camera arapgs_io arapgs_core)
+if(ARAPGS_WITH_IMAGES)
+  target_link_libraries(_core PRIVATE arapgs_image)
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=1)
+else()
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=0)
+endif()
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"

@@ -11,7 +11,7 @@ import importlib
 import sys
 
 # Commands in the order `--help` lists them.
-COMMANDS = ["info"]
+COMMANDS = ["info", "cameras", "metrics"]
 
 
 def build_parser():

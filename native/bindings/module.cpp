@@ -13,4 +13,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
   arapgs::py_bind::bind_scene(m);
   arapgs::py_bind::bind_camera(m);
+  arapgs::py_bind::bind_camera_io(m);
+  arapgs::py_bind::bind_image(m);
+  arapgs::py_bind::bind_metrics(m);
 }

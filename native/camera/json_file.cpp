@@ -1,0 +1,76 @@
+#include "camera/json_file.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.hpp"
+
+namespace arapgs {
+
+namespace {
+
+// nlohmann messages start with "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
+std::string without_exception_tag(const std::string& what) {
+  const size_t close = what.find("] ");
+  return close == std::string::npos ? what : what.substr(close + 2);
+}
+
+}  // namespace
+
+Json read_json_file(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw InputError(path + ": malformed JSON: " + without_exception_tag(e.what()));
+  }
+}
+
+std::optional<double> optional_number(const Json& obj, const char* key, const std::string& where) {
+  auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return std::nullopt;
+  if (!it->is_number()) throw InputError(where + ": '" + key + "' must be a number, got " + it->dump());
+  const double v = it->get<double>();
+  if (!std::isfinite(v)) throw InputError(where + ": '" + key + "' must be finite");
+  return v;
+}
+
+double required_number(const Json& obj, const char* key, const std::string& where) {
+  auto v = optional_number(obj, key, where);
+  if (!v) throw InputError(where + ": missing '" + key + "'");
+  return *v;
+}
+
+std::optional<std::string> optional_string(const Json& obj, const char* key, const std::string& where) {
+  auto it = obj.find(key);
+  if (it == obj.end() || it->is_null()) return std::nullopt;
+  if (!it->is_string()) throw InputError(where + ": '" + key + "' must be a string, got " + it->dump());
+  return it->get<std::string>();
+}
+
+Eigen::MatrixXd required_matrix(const Json& obj, const char* key, int rows, int cols, const std::string& where) {
+  auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(where + ": missing '" + key + "'");
+  std::ostringstream want;
+  want << where << ": '" << key << "' must be " << (rows == 1 ? "a list of " + std::to_string(cols) + " numbers"
+                                                              : "a " + std::to_string(rows) + "x" + std::to_string(cols) + " nested list of numbers");
+  const bool vector = rows == 1;
+  if (!it->is_array() || int(it->size()) != (vector ? cols : rows)) throw InputError(want.str());
+  Eigen::MatrixXd m(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    const Json& row = vector ? *it : (*it)[r];
+    if (!row.is_array() || int(row.size()) != cols) throw InputError(want.str());
+    for (int c = 0; c < cols; ++c) {
+      if (!row[c].is_number()) throw InputError(want.str() + ", got " + row[c].dump());
+      m(r, c) = row[c].get<double>();
+      if (!std::isfinite(m(r, c))) throw InputError(want.str() + " (non-finite value)");
+    }
+  }
+  return m;
+}
+
+}  // namespace arapgs
