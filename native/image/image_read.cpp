@@ -10,6 +10,13 @@ namespace arapgs {
 
 namespace {
 
+// OpenImageIO messages may span several lines; keep them on one.
+std::string one_line(std::string message) {
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+  for (size_t i; (i = message.find('\n')) != std::string::npos;) message.replace(i, 1, "; ");
+  return message;
+}
+
 // Opens `path` so that alpha stays un-premultiplied (OpenImageIO premultiplies
 // PNG on read unless told not to).
 std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
@@ -19,7 +26,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path) {
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) throw InputError(path + ": cannot read image: " + OIIO::geterror());
+  if (!in) throw InputError(path + ": cannot read image: " + one_line(OIIO::geterror()));
   return in;
 }
 
@@ -44,7 +51,7 @@ void check_supported(const OIIO::ImageInput& in, const std::string& path) {
 }
 
 [[noreturn]] void fail_read(OIIO::ImageInput& in, const std::string& path) {
-  throw InputError(path + ": cannot read image (corrupt or truncated?): " + in.geterror());
+  throw InputError(path + ": cannot read image (corrupt or truncated?): " + one_line(in.geterror()));
 }
 
 // Reads channels [begin, end) of the file straight into `out` at channel
@@ -96,7 +103,10 @@ Image read_image(const std::string& path, bool keep_alpha, ImageFileInfo* info) 
   if (s.nchannels == 1) {
     read_channels(*in, path, 0, 1, out, 0);
     const size_t pixels = size_t(out.width) * out.height;
-    for (size_t p = 0; p < pixels; ++p) out.data[p * out.channels + 1] = out.data[p * out.channels + 2] = out.data[p * out.channels];
+    for (size_t p = 0; p < pixels; ++p) {
+      float* px = out.data.data() + p * out.channels;
+      px[1] = px[2] = px[0];
+    }
     if (keep_alpha) fill_channel(out, 3, 1.f);
   } else if (s.nchannels >= 4 && keep_alpha && alpha_last) {
     read_channels(*in, path, 0, 4, out, 0);
