@@ -32,13 +32,18 @@ endif()
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
 target_link_libraries(_core PRIVATE arapgs_metrics arapgs_camera arapgs_io arapgs_core)
-if(ARAPGS_WITH_IMAGES)
-  target_link_libraries(_core PRIVATE arapgs_image)
-  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=1)
-else()
-  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=0)
-endif()
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+
+# Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared
+# libraries would otherwise load with every `import arap_gs._core`.
+if(ARAPGS_WITH_IMAGES)
+  pybind11_add_module(_image MODULE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/image_module/module_image.cpp)
+  target_link_libraries(_image PRIVATE arapgs_image arapgs_core)
+  set_target_properties(_image PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+endif()

@@ -76,7 +76,22 @@ def load_cameras(path, images_dir=None, require_images=False):
     line, for COLMAP text) and the problem.
     """
     images_dir = "" if images_dir is None else os.fspath(images_dir)
-    return core().load_cameras(os.fspath(path), images_dir, bool(require_images))
+    return core().load_cameras(os.fspath(path), images_dir, bool(require_images), _image_size_reader())
+
+
+def _image_size_reader():
+    """path -> (width, height) from the image header, or None without image support
+    (then a transforms.json without w/h, and the size check, cannot use images)."""
+    from .images import image_io_available, read_image_info
+
+    if not image_io_available():
+        return None
+
+    def size(path):
+        info = read_image_info(path)
+        return info["width"], info["height"]
+
+    return size
 
 
 def read_colmap(folder, points=True):

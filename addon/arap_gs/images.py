@@ -8,33 +8,47 @@ stores it. Writing clamps to [0, 1] and rounds to the nearest 8/16-bit level;
 EXR keeps the floats (32-bit, or half with ``bits=16``). Files are written to a
 temporary name and renamed into place.
 
+The compiled part is its own module, ``arap_gs._image``, loaded on first use
+(OpenImageIO brings ~260 shared libraries; ``import arap_gs`` stays fast).
 Image support is optional at build time (CMake option ARAPGS_WITH_IMAGES);
 without it these functions raise RuntimeError saying so.
 """
 
+import importlib
 import os
-
-import numpy as np
+import pathlib
 
 from ._image_arrays import as_float_image
-from .native import core
 
 __all__ = ["read_image", "write_image", "read_image_info", "image_io_available"]
 
-
-def image_io_available():
-    """True when the engine was built with OpenImageIO."""
-    return bool(getattr(core(), "has_image_io", False))
+_module = None
 
 
 def _image_core():
-    c = core()
-    if not getattr(c, "has_image_io", False):
-        raise RuntimeError(
-            "arap_gs was built without image support (CMake option ARAPGS_WITH_IMAGES=OFF); "
-            "install libopenimageio-dev and rebuild with -DARAPGS_WITH_IMAGES=ON"
-        )
-    return c
+    """The compiled image module; RuntimeError explaining why when it is absent."""
+    global _module
+    if _module is None:
+        try:
+            _module = importlib.import_module("._image", __package__)
+        except ImportError as exc:
+            built = any(pathlib.Path(__file__).parent.glob("_image*.so"))
+            if not built:
+                raise RuntimeError(
+                    "arap_gs was built without image support (CMake option ARAPGS_WITH_IMAGES=OFF); "
+                    "install libopenimageio-dev and rebuild with -DARAPGS_WITH_IMAGES=ON"
+                ) from None
+            raise RuntimeError(f"the ARAP-GS image module (arap_gs._image) could not be loaded: {exc}") from exc
+    return _module
+
+
+def image_io_available():
+    """True when the image module (OpenImageIO) can be loaded."""
+    try:
+        _image_core()
+    except RuntimeError:
+        return False
+    return True
 
 
 def read_image(path, alpha=False, return_info=False):

@@ -9,6 +9,5 @@ void bind_camera(pybind11::module_& m);
 void bind_spatial(pybind11::module_& m);
 void bind_deform(pybind11::module_& m);
 void bind_camera_io(pybind11::module_& m);
-void bind_image(pybind11::module_& m);
 void bind_metrics(pybind11::module_& m);
 }  // namespace arapgs::py_bind

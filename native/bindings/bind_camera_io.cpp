@@ -1,8 +1,10 @@
 // Dataset cameras (COLMAP, transforms.json, cameras.json) and orbit cameras.
 #include <pybind11/eigen.h>
+#include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <optional>
 
 #include "bindings/bind.hpp"
 #include "bindings/numpy_views.hpp"
@@ -10,24 +12,10 @@
 #include "camera/colmap_model.hpp"
 #include "camera/load_cameras.hpp"
 #include "camera/orbit_cameras.hpp"
-#if ARAPGS_WITH_IMAGES
-#include "image/image_io.hpp"
-#endif
 
 namespace arapgs::py_bind {
 
 namespace {
-
-ImageSizeReader image_size_reader() {
-#if ARAPGS_WITH_IMAGES
-  return [](const std::string& path) {
-    const ImageFileInfo info = read_image_info(path);
-    return std::pair<int, int>(info.width, info.height);
-  };
-#else
-  return {};
-#endif
-}
 
 template <class T>
 py::array_t<T> to_array(const std::vector<T>& v, py::ssize_t cols) {
@@ -70,16 +58,15 @@ py::dict colmap_model_dict(const ColmapModel& m, const CameraSet& pinhole) {
   return d;
 }
 
-py::tuple load_cameras_py(const std::string& path, const std::string& images_dir, bool require_images) {
+// `image_size`: a Python callable path -> (width, height), or None (the image
+// module is separate, see arap_gs.images); it runs with the GIL held.
+py::tuple load_cameras_py(const std::string& path, const std::string& images_dir, bool require_images,
+                          const std::optional<ImageSizeReader>& image_size) {
   CameraLoadOptions options;
   options.images_dir = images_dir;
   options.require_images = require_images;
-  options.image_size = image_size_reader();
-  CameraSet set;
-  {
-    py::gil_scoped_release release;
-    set = load_cameras(path, options);
-  }
+  if (image_size) options.image_size = *image_size;
+  const CameraSet set = load_cameras(path, options);
   py::dict info;
   info["format"] = set.format;
   info["source"] = set.source;
@@ -102,7 +89,7 @@ std::vector<Camera> orbit_py(const Eigen::Vector3d& center, double radius, int c
 
 void bind_camera_io(py::module_& m) {
   m.def("load_cameras", &load_cameras_py, py::arg("path"), py::arg("images_dir") = "",
-        py::arg("require_images") = false);
+        py::arg("require_images") = false, py::arg("image_size") = py::none());
   m.def(
       "detect_camera_format",
       [](const std::string& path) {

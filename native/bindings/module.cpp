@@ -14,6 +14,5 @@ PYBIND11_MODULE(_core, m) {
   arapgs::py_bind::bind_scene(m);
   arapgs::py_bind::bind_camera(m);
   arapgs::py_bind::bind_camera_io(m);
-  arapgs::py_bind::bind_image(m);
   arapgs::py_bind::bind_metrics(m);
 }

@@ -1,18 +1,19 @@
-// Image file I/O (OpenImageIO); registered only when built with ARAPGS_WITH_IMAGES.
+// The compiled module arap_gs._image: image file I/O through OpenImageIO.
+//
+// A module of its own because OpenImageIO brings ~260 shared libraries whose
+// loading would triple the import time of arap_gs._core; arap_gs.images loads
+// this one only when an image is read or written.
+#include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "bindings/bind.hpp"
 #include "bindings/image_arrays.hpp"
-#if ARAPGS_WITH_IMAGES
 #include "image/image_io.hpp"
-#endif
 
-namespace arapgs::py_bind {
+namespace py = pybind11;
 
-#if ARAPGS_WITH_IMAGES
 namespace {
 
-py::dict info_dict(const ImageFileInfo& i) {
+py::dict info_dict(const arapgs::ImageFileInfo& i) {
   py::dict d;
   d["width"] = i.width;
   d["height"] = i.height;
@@ -25,11 +26,11 @@ py::dict info_dict(const ImageFileInfo& i) {
 }
 
 }  // namespace
-#endif
 
-void bind_image(py::module_& m) {
-  m.attr("has_image_io") = bool(ARAPGS_WITH_IMAGES);
-#if ARAPGS_WITH_IMAGES
+PYBIND11_MODULE(_image, m) {
+  using namespace arapgs;
+  m.doc() = "ARAP-GS image I/O (see arap_gs.images for the documented Python API)";
+  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
   m.def(
       "read_image",
       [](const std::string& path, bool keep_alpha) {
@@ -39,7 +40,7 @@ void bind_image(py::module_& m) {
           py::gil_scoped_release release;
           img = read_image(path, keep_alpha, &info);
         }
-        return py::make_tuple(array_from_image(std::move(img)), info_dict(info));
+        return py::make_tuple(py_bind::array_from_image(std::move(img)), info_dict(info));
       },
       py::arg("path"), py::arg("keep_alpha") = false);
   m.def("read_image_info", [](const std::string& path) { return info_dict(read_image_info(path)); },
@@ -47,12 +48,9 @@ void bind_image(py::module_& m) {
   m.def(
       "write_image",
       [](const py::array& pixels, const std::string& path, int bits, int jpeg_quality) {
-        const Image img = image_from_array(pixels, "image");
+        const Image img = py_bind::image_from_array(pixels, "image");
         py::gil_scoped_release release;
         write_image(img, path, ImageWriteOptions{bits, jpeg_quality});
       },
       py::arg("image"), py::arg("path"), py::arg("bits") = 0, py::arg("jpeg_quality") = 95);
-#endif
 }
-
-}  // namespace arapgs::py_bind
