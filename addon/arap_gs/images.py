@@ -20,7 +20,7 @@ import pathlib
 
 from ._image_arrays import as_float_image
 
-__all__ = ["read_image", "write_image", "read_image_info", "image_io_available"]
+__all__ = ["read_image", "write_image", "read_image_info", "image_io_available", "image_io_error"]
 
 _module = None
 
@@ -44,11 +44,16 @@ def _image_core():
 
 def image_io_available():
     """True when the image module (OpenImageIO) can be loaded."""
+    return image_io_error() is None
+
+
+def image_io_error():
+    """Why images cannot be read or written (None when they can)."""
     try:
         _image_core()
-    except RuntimeError:
-        return False
-    return True
+    except RuntimeError as exc:
+        return str(exc)
+    return None
 
 
 def read_image(path, alpha=False, return_info=False):

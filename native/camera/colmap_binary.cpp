@@ -46,7 +46,8 @@ class ByteReader {
   // count cannot trigger a huge allocation.
   uint64_t get_count(size_t min_bytes_each, const std::string& what) {
     const uint64_t n = get<uint64_t>(what);
-    if (min_bytes_each && n > remaining() / min_bytes_each) fail_truncated(what + " (" + std::to_string(n) + " entries)");
+    if (min_bytes_each && n > remaining() / min_bytes_each)
+      fail_truncated(what + " (" + std::to_string(n) + " entries)");
     return n;
   }
 

@@ -56,8 +56,9 @@ Eigen::MatrixXd required_matrix(const Json& obj, const char* key, int rows, int 
   auto it = obj.find(key);
   if (it == obj.end()) throw InputError(where + ": missing '" + key + "'");
   std::ostringstream want;
-  want << where << ": '" << key << "' must be " << (rows == 1 ? "a list of " + std::to_string(cols) + " numbers"
-                                                              : "a " + std::to_string(rows) + "x" + std::to_string(cols) + " nested list of numbers");
+  want << where << ": '" << key << "' must be ";
+  if (rows == 1) want << "a list of " << cols << " numbers";
+  else want << "a " << rows << "x" << cols << " nested list of numbers";
   const bool vector = rows == 1;
   if (!it->is_array() || int(it->size()) != (vector ? cols : rows)) throw InputError(want.str());
   Eigen::MatrixXd m(rows, cols);

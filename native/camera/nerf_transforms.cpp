@@ -56,7 +56,8 @@ void set_image_size(Camera& cam, const NerfIntrinsics& k, const std::string& ima
 void set_focal_lengths(Camera& cam, const NerfIntrinsics& k, const std::string& where) {
   auto from_angle = [&](double angle, int size, const char* key) {
     if (!(angle > 0 && angle < M_PI))
-      throw InputError(where + ": '" + key + "' must be a field of view in radians in (0, pi), got " + std::to_string(angle));
+      throw InputError(where + ": '" + key + "' must be a field of view in radians in (0, pi), got " +
+                       std::to_string(angle));
     return 0.5 * size / std::tan(0.5 * angle);
   };
   if (k.fl_x) cam.fx = *k.fl_x;

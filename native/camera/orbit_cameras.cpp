@@ -20,9 +20,11 @@ void check_options(const OrbitOptions& o) {
   if (o.count < 1) throw InputError("orbit: count must be at least 1, got " + std::to_string(o.count));
   if (o.elevations_deg.empty()) throw InputError("orbit: give at least one elevation");
   for (double e : o.elevations_deg)
-    if (!(std::abs(e) <= 90)) throw InputError("orbit: elevations must be in [-90, 90] degrees, got " + std::to_string(e));
+    if (!(std::abs(e) <= 90))
+      throw InputError("orbit: elevations must be in [-90, 90] degrees, got " + std::to_string(e));
   if (o.width <= 0 || o.height <= 0)
-    throw InputError("orbit: image size must be positive, got " + std::to_string(o.width) + "x" + std::to_string(o.height));
+    throw InputError("orbit: image size must be positive, got " + std::to_string(o.width) + "x" +
+                     std::to_string(o.height));
   if (!(o.fov_x_deg > 0 && o.fov_x_deg < 180))
     throw InputError("orbit: fov_x_deg must be in (0, 180), got " + std::to_string(o.fov_x_deg));
   if (!o.up.allFinite() || o.up.norm() < 1e-12) throw InputError("orbit: up must be a finite non-zero vector");
@@ -83,7 +85,8 @@ std::vector<Camera> orbit_cameras(const OrbitOptions& o) {
 
 Camera resized_camera(const Camera& c, int width, int height) {
   if (width <= 0 || height <= 0)
-    throw InputError("resize: image size must be positive, got " + std::to_string(width) + "x" + std::to_string(height));
+    throw InputError("resize: image size must be positive, got " + std::to_string(width) + "x" +
+                     std::to_string(height));
   Camera r = c;
   const double sx = double(width) / c.width, sy = double(height) / c.height;
   r.width = width;

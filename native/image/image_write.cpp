@@ -95,7 +95,8 @@ void write_image(const Image& image, const std::string& path, const ImageWriteOp
     spec.attribute("oiio:UnassociatedAlpha", 1);  // our alpha is straight, as PNG stores it
     spec.attribute("oiio:ColorSpace", "sRGB");    // the values are display-encoded, as read
   }
-  if (std::string(format.oiio_name) == "jpeg") spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
+  if (std::string(format.oiio_name) == "jpeg")
+    spec.attribute("Compression", "jpeg:" + std::to_string(options.jpeg_quality));
   if (std::string(format.oiio_name) == "openexr") spec.attribute("compression", "zip");
   auto out = OIIO::ImageOutput::create(format.oiio_name);
   if (!out) throw OutputError(path + ": no " + format.oiio_name + " writer: " + OIIO::geterror());

@@ -145,7 +145,8 @@ void check_inputs(const std::vector<DaiView>& views, const DaiOptions& o) {
     if (a.width != b.width || a.height != b.height || a.channels != b.channels)
       throw InputError(where + ": original and edited renders differ in size (" + std::to_string(a.width) + "x" +
                        std::to_string(a.height) + "x" + std::to_string(a.channels) + " vs " +
-                       std::to_string(b.width) + "x" + std::to_string(b.height) + "x" + std::to_string(b.channels) + ")");
+                       std::to_string(b.width) + "x" + std::to_string(b.height) + "x" +
+                       std::to_string(b.channels) + ")");
     if (a.width <= 0 || a.height <= 0) throw InputError(where + ": empty image");
     if (view.handles.size() != view.targets.size())
       throw InputError(where + ": " + std::to_string(view.handles.size()) + " handles but " +
@@ -206,7 +207,8 @@ DaiResult dai(const std::vector<DaiView>& views, const DaiOptions& o) {
     r.handles_used[v] = int(pairs.size());
     if (pairs.empty()) continue;
     ++r.views_used;
-    for (size_t gi = 0; gi < o.gammas.size(); ++gi) r.per_view[gi][v] = view_term(views[v], pairs, o.gammas[gi], o, int(v));
+    for (size_t gi = 0; gi < o.gammas.size(); ++gi)
+      r.per_view[gi][v] = view_term(views[v], pairs, o.gammas[gi], o, int(v));
   }
   if (r.views_used == 0) throw InputError("dai: every handle was skipped; nothing to measure");
   for (size_t gi = 0; gi < o.gammas.size(); ++gi) {

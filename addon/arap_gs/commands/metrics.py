@@ -1,6 +1,7 @@
 """``metrics A.png B.png``: prints PSNR and SSIM of two images as JSON."""
 
 import json
+import sys
 
 
 def add_parser(sub):
@@ -16,8 +17,13 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..images import read_image
+    from ..images import image_io_error, read_image
     from ..metrics import mse, psnr, ssim
+
+    reason = image_io_error()
+    if reason:
+        print(f"arap_gs metrics: error: {reason}", file=sys.stderr)
+        return 1
 
     a, info_a = read_image(args.a, return_info=True)
     b, info_b = read_image(args.b, return_info=True)
@@ -37,7 +43,8 @@ def run(args):
         "ssim": ssim(a, b),
         "identical": value == float("inf"),
     }
-    notes = [f"{path}: alpha channel ignored" for path, info in ((args.a, info_a), (args.b, info_b)) if info["has_alpha"]]
+    inputs = ((args.a, info_a), (args.b, info_b))
+    notes = [f"{path}: alpha channel ignored" for path, info in inputs if info["has_alpha"]]
     if notes:
         result["notes"] = notes
     print(json.dumps(result, indent=2))
