@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import arap_gs
+from arap_gs.cli import main
 from conftest import ROOT, data_file
 
 
@@ -35,16 +36,18 @@ def test_metrics_command(pngs):
     assert out["psnr"] == pytest.approx(arap_gs.psnr(a, b), rel=1e-12)
     assert out["ssim"] == pytest.approx(arap_gs.ssim(a, b), rel=1e-12)
     assert (out["width"], out["height"], out["identical"]) == (30, 20, False)
-    same = json.loads(run_cli("metrics", pngs / "a.png", pngs / "a.png").stdout)
+
+
+def test_metrics_command_identical_images_and_errors(pngs, capsys):
+    # In-process (the dispatcher the subprocess runs), to keep the suite fast.
+    assert main(["metrics", str(pngs / "a.png"), str(pngs / "a.png")]) == 0
+    same = json.loads(capsys.readouterr().out)
     assert same["psnr"] is None and same["identical"] and same["mse"] == 0 and same["ssim"] == pytest.approx(1)
-
-
-def test_metrics_command_errors(pngs):
-    r = run_cli("metrics", pngs / "a.png", pngs / "c.png")
-    assert r.returncode == 2
-    assert "images differ in size" in r.stderr and "a.png is 30x20" in r.stderr and "c.png is 30x21" in r.stderr
-    r = run_cli("metrics", pngs / "a.png", pngs / "nope.png")
-    assert r.returncode == 2 and "nope.png: file not found" in r.stderr
+    assert main(["metrics", str(pngs / "a.png"), str(pngs / "c.png")]) == 2
+    err = capsys.readouterr().err
+    assert "images differ in size" in err and "a.png is 30x20" in err and "c.png is 30x21" in err
+    assert main(["metrics", str(pngs / "a.png"), str(pngs / "nope.png")]) == 2
+    assert "nope.png: file not found" in capsys.readouterr().err
 
 
 def test_cameras_command():
@@ -56,5 +59,11 @@ def test_cameras_command():
     assert out["images_found"] == 97 and out["intrinsics"]["cx"] == [252.0, 252.0]
     assert len(out["warnings"]) == 1 and "arap_gs cameras: warning:" in r.stderr and "SIMPLE_RADIAL" in r.stderr
     assert out["estimated_up"][1] < -0.9  # a y-down capture
-    r = run_cli("cameras", snow / "cameras_fullres_3dgs.json", "--images", snow / "input_8", "--require-images")
-    assert r.returncode == 2 and "inconsistent sizes" in r.stderr
+
+
+def test_cameras_command_errors(capsys):
+    snow = data_file("snowmiku")
+    args = ["cameras", str(snow / "cameras_fullres_3dgs.json"), "--images", str(snow / "input_8"), "--require-images"]
+    assert main(args) == 2 and "inconsistent sizes" in capsys.readouterr().err
+    assert main(["cameras", str(snow / "LICENSE")]) == 2
+    assert "LICENSE: not a camera file: expected a COLMAP model" in capsys.readouterr().err

@@ -53,6 +53,7 @@ _EXPORTS = {
     "write_image": "images",
     "read_image_info": "images",
     "image_io_available": "images",
+    "image_io_error": "images",
     "psnr": "metrics",
     "mse": "metrics",
     "ssim": "metrics",

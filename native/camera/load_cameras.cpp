@@ -85,6 +85,9 @@ std::string detect_camera_format(const std::string& path, std::string* resolved)
   if (fs::is_directory(p)) return detect_folder(p, &out);
   if (is_colmap_file_name(p)) return detect_folder(p.parent_path().empty() ? "." : p.parent_path(), &out);
   out = path;
+  if (p.extension() != ".json")
+    throw InputError(path + ": not a camera file: expected a COLMAP model (a folder, or its cameras/images/points3D "
+                     ".txt or .bin), a transforms.json or a 3DGS cameras.json");
   return detect_json(path);
 }
 
