@@ -161,3 +161,42 @@ def test_ssim_backward_matches_torch_autograd_everywhere():
     expected = ta.grad[0].numpy().transpose(1, 2, 0)
     _, grad = arap_gs.ssim_backward(a, b)
     np.testing.assert_allclose(grad, expected, rtol=1e-5, atol=1e-9)
+
+
+def test_ssim_evaluator_chw_layout_matches_hwc():
+    from arap_gs.native import core
+
+    rng = np.random.default_rng(8)
+    a, b = image_pair(rng, (19, 27, 3), noise=0.2)
+    value, grad = arap_gs.ssim_backward(a, b)
+    chw = [np.ascontiguousarray(x.transpose(2, 0, 1)) for x in (a, b)]
+    assert core().ssim_chw(*chw) == pytest.approx(value, abs=1e-14)
+    value_chw, grad_chw = core().ssim_chw(*chw, backward=True)
+    assert value_chw == pytest.approx(value, abs=1e-14)
+    np.testing.assert_array_equal(grad_chw.transpose(1, 2, 0), grad)
+
+
+def test_large_images_take_the_threaded_path_and_agree():
+    from scipy.ndimage import correlate1d
+
+    rng = np.random.default_rng(9)
+    a, b = image_pair(rng, (1024, 1024), noise=0.1)  # 1 Mpx: rows are split among threads
+    g = np.exp(-((np.arange(11) - 5.0) ** 2) / 4.5)
+    g /= g.sum()
+
+    def blur(v):
+        return correlate1d(correlate1d(v, g, axis=0, mode="constant"), g, axis=1, mode="constant")
+
+    x, y = a.astype(np.float64), b.astype(np.float64)
+    m1, m2 = blur(x), blur(y)
+    s11, s22, s12 = blur(x * x) - m1 * m1, blur(y * y) - m2 * m2, blur(x * y) - m1 * m2
+    expected = np.mean(((2 * m1 * m2 + C1) * (2 * s12 + C2)) / ((m1 * m1 + m2 * m2 + C1) * (s11 + s22 + C2)))
+    value, grad = arap_gs.ssim_backward(a, b)
+    assert value == pytest.approx(expected, abs=1e-9) and arap_gs.ssim(a, b) == pytest.approx(expected, abs=1e-9)
+    for yy, xx in ((0, 0), (511, 300), (512, 300), (1023, 1023)):
+        plus, minus = a.copy(), a.copy()
+        plus[yy, xx] += np.float32(1e-2)
+        minus[yy, xx] -= np.float32(1e-2)
+        step = float(plus[yy, xx]) - float(minus[yy, xx])
+        numeric = (arap_gs.ssim(plus, b) - arap_gs.ssim(minus, b)) / step
+        assert grad[yy, xx, 0] == pytest.approx(numeric, rel=1e-3), (yy, xx)

@@ -126,6 +126,20 @@ void bind_metrics(py::module_& m) {
       },
       py::arg("a"), py::arg("b"));
   m.def(
+      "ssim_chw",
+      [](const py::array& a, const py::array& b, bool backward) -> py::object {
+        const ImagePair p = image_pair(a, b);  // (C, H, W): "height" is C, "width" is H, "channels" is W
+        if (p.a.ndim() != 3) throw InputError("ssim_chw: expected (C, H, W) arrays");
+        const int c = int(p.a.shape(0)), h = int(p.a.shape(1)), w = int(p.a.shape(2));
+        SsimEvaluator evaluator(w, h, c);
+        if (!backward) return py::float_(evaluator.forward(p.a.data(), p.b.data(), ImageLayout::CHW));
+        py::array_t<float> grad({py::ssize_t(c), py::ssize_t(h), py::ssize_t(w)});
+        const double value = evaluator.forward_backward(p.a.data(), p.b.data(), grad.mutable_data(), ImageLayout::CHW);
+        return py::make_tuple(value, grad);
+      },
+      py::arg("a"), py::arg("b"), py::arg("backward") = false,
+      "SSIM of (C, H, W) arrays through SsimEvaluator with the CHW layout (torch order).");
+  m.def(
       "ssim_backward",
       [](const py::array& a, const py::array& b) {
         const ImagePair p = image_pair(a, b);
