@@ -1,5 +1,7 @@
 // A float image, row-major, interleaved channels: value(x, y, c) = data[(y * width + x) * channels + c].
-// Colours are linear floats, nominally in [0, 1]; row 0 is the top of the image.
+// Colours are floats, nominally in [0, 1], in the encoding of their source: renders and
+// PNG/JPEG files hold display (sRGB-encoded) values, as 3DGS trains on them; nothing is
+// linearised. Row 0 is the top of the image.
 #pragma once
 
 #include <cstdint>
