@@ -81,14 +81,15 @@ def load_cameras(path, images_dir=None, require_images=False):
 
 def _image_size_reader():
     """path -> (width, height) from the image header, or None without image support
-    (then a transforms.json without w/h, and the size check, cannot use images)."""
-    from .images import image_io_available, read_image_info
+    (then a transforms.json without w/h, and the size check, cannot use images).
+    The image module is loaded only if the reader is called."""
+    from . import images
 
-    if not image_io_available():
+    if not images.image_module_built():
         return None
 
     def size(path):
-        info = read_image_info(path)
+        info = images.read_image_info(path)
         return info["width"], info["height"]
 
     return size

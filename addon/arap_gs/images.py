@@ -32,14 +32,18 @@ def _image_core():
         try:
             _module = importlib.import_module("._image", __package__)
         except ImportError as exc:
-            built = any(pathlib.Path(__file__).parent.glob("_image*.so"))
-            if not built:
+            if not image_module_built():
                 raise RuntimeError(
                     "arap_gs was built without image support (CMake option ARAPGS_WITH_IMAGES=OFF); "
                     "install libopenimageio-dev and rebuild with -DARAPGS_WITH_IMAGES=ON"
                 ) from None
             raise RuntimeError(f"the ARAP-GS image module (arap_gs._image) could not be loaded: {exc}") from exc
     return _module
+
+
+def image_module_built():
+    """True when the compiled image module is present (checked without loading it)."""
+    return any(pathlib.Path(__file__).parent.glob("_image*.so"))
 
 
 def image_io_available():
