@@ -16,13 +16,46 @@ arapgs_area(spatial)
 target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
 arapgs_area(deform)
 target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(camera)
+target_link_libraries(arapgs_camera PUBLIC arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(metrics)
+target_link_libraries(arapgs_metrics PUBLIC arapgs_camera arapgs_core)
+# Image I/O is optional: OpenImageIO's CMake config is broken on Debian 12
+# without OpenCV headers, so it is found through its pkg-config file.
+if(ARAPGS_WITH_IMAGES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  arapgs_area(image)
+  target_link_libraries(arapgs_image PUBLIC arapgs_core PRIVATE PkgConfig::OpenImageIO)
+endif()
 arapgs_area(render)
 target_link_libraries(arapgs_render PUBLIC arapgs_core)
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_io arapgs_spatial arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_metrics arapgs_camera arapgs_io arapgs_spatial arapgs_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+
+# Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared
+# libraries would otherwise load with every `import arap_gs._core`.
+if(ARAPGS_WITH_IMAGES)
+  pybind11_add_module(_image MODULE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/image_module/module_image.cpp)
+  target_link_libraries(_image PRIVATE arapgs_image arapgs_core)
+  set_target_properties(_image PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+endif()
+
+if(ARAPGS_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(arapgs_native_tests ${_test_sources})
+  target_link_libraries(arapgs_native_tests PRIVATE arapgs_deform arapgs_io arapgs_spatial arapgs_core
+                        GTest::gtest_main)
+  include(GoogleTest)
+  gtest_discover_tests(arapgs_native_tests)
+endif()

@@ -292,14 +292,11 @@ def test_scaled_camera_scales_the_intrinsics():
     assert np.unravel_index(out["alpha"].argmax(), (60, 80)) in {(29, 41), (29, 40), (28, 41), (28, 40)}
 
 
-def test_module_and_function_are_both_callable():
-    # importing the submodule may leave the package attribute `render` bound to the module; either way
-    # arap_gs.render(scene, camera) must render
-    module = importlib.import_module("arap_gs.render")
+def test_render_is_the_function_whatever_was_imported_first():
+    module = importlib.import_module("arap_gs.rendering")
     scene, cam = single_gaussian((0, 0, 4)), CAM.to_camera(arap_gs)
-    want = module.render(scene, cam)["rgb"]
-    np.testing.assert_array_equal(module(scene, cam)["rgb"], want)
-    np.testing.assert_array_equal(arap_gs.render(scene, cam)["rgb"], want)
+    assert arap_gs.render is module.render and arap_gs.Renderer is module.Renderer
+    np.testing.assert_array_equal(arap_gs.render(scene, cam)["rgb"], module.Renderer().render(scene, cam)["rgb"])
 
 
 def test_the_gil_is_released_while_rendering():

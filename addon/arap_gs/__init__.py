@@ -24,9 +24,6 @@ bl_info = {
     "category": "Object",
 }
 
-import sys as _sys
-import types as _types
-
 __version__ = "0.1.0"
 
 # Public name -> submodule that defines it.
@@ -37,18 +34,35 @@ _EXPORTS = {
     "scene_info": "scene",
     "scene_from_arrays": "scene",
     "Camera": "cameras",
-    "deform": "deform",
-    "Deformer": "deform",
-    "load_recipe": "deform",
-    "validate_recipe": "deform",
-    "transform_scene": "deform",
-    "rotate_sh": "deform",
-    "knn": "deform",
-    "ArapSolver": "deform",
-    "Renderer": "render",
-    "render": "render",
-    "render_backward": "render",
-    "scaled_camera": "render",
+    "deform": "deformation",
+    "Deformer": "deformation",
+    "load_recipe": "deformation",
+    "validate_recipe": "deformation",
+    "transform_scene": "deformation",
+    "rotate_sh": "deformation",
+    "knn": "deformation",
+    "ArapSolver": "deformation",
+    "load_cameras": "cameras",
+    "read_colmap": "cameras",
+    "orbit_cameras": "cameras",
+    "orbit_radius": "cameras",
+    "look_at": "cameras",
+    "resize_camera": "cameras",
+    "estimate_up": "cameras",
+    "read_image": "images",
+    "write_image": "images",
+    "read_image_info": "images",
+    "image_io_available": "images",
+    "image_io_error": "images",
+    "psnr": "metrics",
+    "mse": "metrics",
+    "ssim": "metrics",
+    "ssim_backward": "metrics",
+    "dai": "metrics",
+    "Renderer": "rendering",
+    "render": "rendering",
+    "render_backward": "rendering",
+    "scaled_camera": "rendering",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",
@@ -65,33 +79,9 @@ def __getattr__(name):
     import importlib
 
     module = importlib.import_module(f".{module_name}", __name__)
-    # `render` and `deform` name both a submodule and its main function: the package attribute is the
-    # (callable) submodule, see _Package.
-    value = module if name == module_name else getattr(module, name)
+    value = getattr(module, name)
     globals()[name] = value
     return value
-
-
-class _CallableModule(_types.ModuleType):
-    """A submodule named like its main function (render, deform): calling it calls that function."""
-
-    def __call__(self, *args, **kwargs):
-        return getattr(self, self.__name__.rpartition(".")[2])(*args, **kwargs)
-
-
-class _Package(_types.ModuleType):
-    """After loading a submodule, the import system binds ``arap_gs.<name>`` to it, hiding a public
-    function of the same name; such submodules are made callable, so ``arap_gs.render(scene, camera)``
-    and ``arap_gs.deform(scene, recipe)`` work whatever was imported first, and
-    ``import arap_gs.render as m`` still gives the module."""
-
-    def __setattr__(self, name, value):
-        if isinstance(value, _types.ModuleType) and _EXPORTS.get(name) == name:
-            value.__class__ = _CallableModule
-        super().__setattr__(name, value)
-
-
-_sys.modules[__name__].__class__ = _Package
 
 
 def __dir__():
