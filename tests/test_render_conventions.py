@@ -281,15 +281,14 @@ def test_non_finite_gaussians_are_skipped():
     np.testing.assert_array_equal(arap_gs.render(ref.to_scene(arap_gs, bad), cam)["rgb"], clean)
 
 
-def test_scaled_camera_scales_the_intrinsics():
+def test_width_and_height_render_the_resized_camera():
     cam = posed_camera(40, 30)
-    half = arap_gs.scaled_camera(cam, width=20)
-    assert (half.width, half.height) == (20, 15)
-    np.testing.assert_allclose([half.fx, half.fy, half.cx, half.cy], [20.0, 21.0, 7.15, 5.8])
-    np.testing.assert_array_equal(np.asarray(half.R_wc), np.asarray(cam.R_wc))
-    out = arap_gs.render(single_gaussian(point_at_pixel(cam, 20.5, 14.5, 4.0)), cam, height=60)
+    scene = single_gaussian(point_at_pixel(cam, 20.5, 14.5, 4.0))
+    out = arap_gs.render(scene, cam, height=60)  # width follows the aspect ratio
     assert out["rgb"].shape == (60, 80, 3)
+    np.testing.assert_array_equal(out["rgb"], arap_gs.render(scene, arap_gs.resize_camera(cam, 80, 60))["rgb"])
     assert np.unravel_index(out["alpha"].argmax(), (60, 80)) in {(29, 41), (29, 40), (28, 41), (28, 40)}
+    assert arap_gs.render(scene, cam, width=20)["rgb"].shape == (15, 20, 3)
 
 
 def test_render_is_the_function_whatever_was_imported_first():

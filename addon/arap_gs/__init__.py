@@ -62,7 +62,6 @@ _EXPORTS = {
     "Renderer": "rendering",
     "render": "rendering",
     "render_backward": "rendering",
-    "scaled_camera": "rendering",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",

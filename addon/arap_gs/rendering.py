@@ -26,17 +26,15 @@ import numbers
 
 import numpy as np
 
+from .cameras import resize_camera
 from .native import core
 
-__all__ = ["Renderer", "render", "render_backward", "scaled_camera"]
+__all__ = ["Renderer", "render", "render_backward"]
 
 
-def scaled_camera(camera, width=None, height=None):
-    """The camera at another resolution: intrinsics scaled, pose unchanged.
-
-    With only one of ``width`` / ``height`` the other keeps the aspect ratio (rounded).
-    Returns ``camera`` itself when neither is given.
-    """
+def _camera_at(camera, width, height):
+    """``camera`` at the render size: intrinsics scaled (cameras.resize_camera); with only one of
+    ``width`` / ``height`` the other keeps the aspect ratio (rounded)."""
     if width is None and height is None:
         return camera
     _check_camera(camera)
@@ -46,9 +44,7 @@ def scaled_camera(camera, width=None, height=None):
         width = max(1, int(round(camera.width * height / camera.height)))
     if height is None:
         height = max(1, int(round(camera.height * width / camera.width)))
-    sx, sy = width / camera.width, height / camera.height
-    return core().Camera(width, height, camera.fx * sx, camera.fy * sy, camera.cx * sx, camera.cy * sy,
-                         camera.R_wc, camera.t_wc, camera.name)
+    return resize_camera(camera, width, height)
 
 
 class Renderer:
@@ -68,7 +64,8 @@ class Renderer:
         """Renders ``scene`` seen by ``camera``; returns {'rgb', 'alpha'[, 'depth']}.
 
         background  three floats, linear RGB
-        width/height  render at this resolution instead of the camera's (see :func:`scaled_camera`)
+        width/height  render at this resolution instead of the camera's (intrinsics scaled as
+                    :func:`arap_gs.resize_camera` does; one of them alone keeps the aspect ratio)
         rect        (x0, y0, x1, y1): render only pixels x0 <= x < x1, y0 <= y < y1 (identical to
                     cropping the full render); the images then have that size
         depth       also return 'depth'
@@ -80,7 +77,7 @@ class Renderer:
         """
         if not isinstance(scene, core().Scene):
             raise ValueError(f"scene: expected an arap_gs.Scene, got {type(scene).__name__}")
-        camera = scaled_camera(camera, width, height)
+        camera = _camera_at(camera, width, height)
         _check_camera(camera)
         return self._native.forward(
             scene, camera, _background(background), _rect(rect), bool(depth),
