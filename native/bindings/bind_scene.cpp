@@ -108,6 +108,44 @@ void bind_extras(py::class_<Scene, std::shared_ptr<Scene>>& cls) {
       py::arg("name"));
 }
 
+
+// The source file's layout as plain Python data, so that a scene rebuilt from
+// arrays elsewhere (e.g. from Blender attributes) can be written like its source:
+//   {"header_lines": [str, ...], "properties": [(name, ply_type_name), ...]} or None.
+void bind_source_layout(py::class_<Scene, std::shared_ptr<Scene>>& cls) {
+  cls.def_property(
+      "source_layout",
+      [](const Scene& s) -> py::object {
+        if (!s.layout.valid) return py::none();
+        py::list props;
+        for (const auto& p : s.layout.vertex_properties)
+          props.append(py::make_tuple(p.name, scalar_ply_name(p.type)));
+        py::dict d;
+        d["header_lines"] = s.layout.header_lines;
+        d["properties"] = props;
+        return d;
+      },
+      [](Scene& s, py::object value) {
+        if (value.is_none()) {
+          s.layout = PlyLayout{};
+          return;
+        }
+        PlyLayout layout;
+        py::dict d = value.cast<py::dict>();
+        for (auto line : d["header_lines"]) layout.header_lines.push_back(line.cast<std::string>());
+        for (auto item : d["properties"]) {
+          auto pair = item.cast<std::pair<std::string, std::string>>();
+          auto type = scalar_from_ply_name(pair.second);
+          if (!type) throw InputError("source_layout: property '" + pair.first + "' has unknown type '" + pair.second + "'");
+          layout.vertex_properties.push_back({pair.first, *type});
+        }
+        layout.valid = true;
+        s.layout = std::move(layout);
+      },
+      "The source file's header comments and property order/types (None: standard layout).\n"
+      "Writing uses it only when it names exactly the scene's attributes.");
+}
+
 }  // namespace
 
 void bind_scene(py::module_& m) {
@@ -143,6 +181,7 @@ void bind_scene(py::module_& m) {
   def_attribute<&Scene::log_scales>(cls, "log_scales", 3, "(N,3) float32 log standard deviations.");
   def_attribute<&Scene::rotations>(cls, "rotations", 4, "(N,4) float32 quaternions w,x,y,z (as stored).");
   bind_extras(cls);
+  bind_source_layout(cls);
   cls.def("copy", [](const Scene& s) { return std::make_shared<Scene>(s); }, "A deep copy.");
   cls.def_property_readonly("has_source_layout", [](const Scene& s) { return s.layout.valid; });
   cls.def("forget_source_layout", [](Scene& s) { s.layout = PlyLayout{}; },

@@ -1,0 +1,149 @@
+"""Properties stored in the .blend: the edit of a splat object, the role of a
+handle empty, and the add-on preferences. Every property has a name and a
+description; update callbacks only forward to the adapter.
+"""
+
+import bpy
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty,
+                       PointerProperty, StringProperty)
+
+from .adapter import display
+
+ADDON_PACKAGE = __package__[: __package__.rindex(".blender")]
+
+
+def _display_changed(self, context):
+    obj = self.id_data
+    if self.is_splat:
+        display.set_display(obj, self.display_quality, self.splat_size)
+
+
+def _live_changed(self, context):
+    from . import live
+
+    live.set_enabled(self.id_data, self.live)
+
+
+class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
+    """Everything about one splat object: its source, display and edit parameters."""
+
+    is_splat: BoolProperty(name="Is Splat", description="This mesh holds a Gaussian splat scene",
+                           default=False)
+    source_path: StringProperty(name="Source File", description="PLY file the splat was imported from",
+                                subtype="FILE_PATH")
+    layout_json: StringProperty(
+        name="Source Layout",
+        description="SH degree and the source file's property order and types (JSON), used by export")
+    import_axis: EnumProperty(
+        name="Import Axes",
+        description="Axis conversion applied as the object's rotation at import; export undoes it",
+        items=[("NONE", "None", "The file's axes are Blender's (Z up)"),
+               ("Y_DOWN", "Y Down", "-Y is up (COLMAP / 3DGS captures): -90 degrees about X"),
+               ("Y_UP", "Y Up", "+Y is up: +90 degrees about X")],
+        default="NONE")
+    edit_token: StringProperty(
+        name="Edit Token", description="Changes whenever the rest state or the edit parameters change")
+    display_quality: BoolProperty(
+        name="Quality Display",
+        description="Draw each Gaussian as a scaled, rotated ellipsoid (slower) instead of a round point",
+        default=False, update=_display_changed)
+    splat_size: FloatProperty(name="Splat Size", description="Display size factor of every Gaussian",
+                              default=1.0, min=0.01, soft_max=4.0, update=_display_changed)
+
+    nodes: IntProperty(name="Nodes", description="Number of deformation nodes sampled from the Gaussians",
+                       default=16384, min=4, soft_max=65536)
+    k: IntProperty(name="Graph Neighbours", description="Neighbours of each node in the ARAP graph",
+                   default=32, min=2, max=128)
+    k_interp: IntProperty(name="Skinning Neighbours",
+                          description="Nodes that move each Gaussian (interpolation neighbours)",
+                          default=8, min=1, max=64)
+    iterations: IntProperty(name="Iterations", description="ARAP local/global iterations per solve",
+                            default=16, min=1, max=500)
+    seed: IntProperty(name="Seed", description="Seed of the node sampling (same seed, same nodes)",
+                      default=0, min=0)
+    use_region: BoolProperty(name="Limit to Region",
+                             description="Deform only the Gaussians inside a box (local frame)", default=False)
+    region_min: FloatVectorProperty(name="Region Min", description="Box corner, in the splat's local frame",
+                                    size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ")
+    region_max: FloatVectorProperty(name="Region Max", description="Box corner, in the splat's local frame",
+                                    size=3, default=(1.0, 1.0, 1.0), subtype="XYZ")
+    live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation)",
+                       default=False, update=_live_changed)
+    last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")
+
+
+class ARAPGS_HandleSettings(bpy.types.PropertyGroup):
+    """Marks an empty as a deformation handle of a splat object."""
+
+    is_handle: BoolProperty(name="Is Handle", description="This empty is an ARAP-GS handle", default=False)
+    kind: EnumProperty(
+        name="Kind", description="What the handle does to the Gaussians within its radius",
+        items=[("DRAG", "Drag", "Moves, rotates and scales the Gaussians near it with the empty"),
+               ("ANCHOR", "Anchor", "Keeps the Gaussians near it in place")],
+        default="DRAG")
+    splat: PointerProperty(name="Splat", description="The splat object this handle deforms",
+                           type=bpy.types.Object)
+    rest_matrix: FloatVectorProperty(
+        name="Rest Transform",
+        description="The handle's transform in the splat's local frame when it was placed (row-major 4x4)",
+        size=16, default=(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1))
+
+
+class ARAPGS_Preferences(bpy.types.AddonPreferences):
+    bl_idname = ADDON_PACKAGE
+
+    default_quality: BoolProperty(name="Quality Display by Default",
+                                  description="Imported splats start in the ellipsoid display mode",
+                                  default=False)
+    handle_radius: FloatProperty(name="Default Handle Radius",
+                                 description="Radius of new handles, as a fraction of the splat's size",
+                                 default=0.15, min=0.001, max=10.0)
+    live_interval: FloatProperty(name="Live Update Interval",
+                                 description="Seconds between live re-solves while a handle moves",
+                                 default=0.05, min=0.01, max=1.0, subtype="TIME", unit="TIME")
+    settle_delay: FloatProperty(
+        name="Release Delay",
+        description="Seconds without handle movement after which the full update (all attributes) runs",
+        default=0.3, min=0.05, max=5.0, subtype="TIME", unit="TIME")
+
+    def draw(self, context):
+        from .. import native
+
+        layout = self.layout
+        if not native.native_available():
+            box = layout.box()
+            box.alert = True
+            for line in _wrap(native.native_error(), 90):
+                box.label(text=line)
+        layout.prop(self, "default_quality")
+        layout.prop(self, "handle_radius")
+        layout.prop(self, "live_interval")
+        layout.prop(self, "settle_delay")
+
+
+def _wrap(text, width):
+    import textwrap
+
+    return textwrap.wrap(text or "", width) or [""]
+
+
+def preferences(context=None):
+    """The add-on preferences, or defaults when the add-on is loaded without being enabled."""
+    context = context or bpy.context
+    addon = context.preferences.addons.get(ADDON_PACKAGE)
+    return addon.preferences if addon is not None else None
+
+
+CLASSES = (ARAPGS_SplatSettings, ARAPGS_HandleSettings, ARAPGS_Preferences)
+
+
+def register_properties():
+    bpy.types.Object.arap_gs = PointerProperty(type=ARAPGS_SplatSettings, name="ARAP-GS",
+                                               description="Gaussian splat settings")
+    bpy.types.Object.arap_gs_handle = PointerProperty(type=ARAPGS_HandleSettings, name="ARAP-GS Handle",
+                                                      description="Deformation handle settings")
+
+
+def unregister_properties():
+    del bpy.types.Object.arap_gs_handle
+    del bpy.types.Object.arap_gs

@@ -1,0 +1,21 @@
+"""The add-on as installed: where it was loaded from, and what it registered."""
+
+import os
+
+import bpy
+
+
+def test_loaded_from_the_user_folder_when_installed(addon):
+    user_scripts = os.environ.get("BLENDER_USER_SCRIPTS")
+    if os.environ.get("ARAPGS_EXPECT_INSTALLED") == "1":
+        assert addon.__file__.startswith(os.path.join(user_scripts, "addons", "arap_gs"))
+    assert addon.native_available(), addon.native_error()
+    native_file = addon.native.core().__file__
+    assert os.path.dirname(native_file) == os.path.dirname(addon.__file__)
+
+
+def test_menus_operators_and_panel_are_registered(addon):
+    assert hasattr(bpy.ops.arap_gs, "import_ply") and hasattr(bpy.ops.arap_gs, "export_ply")
+    assert hasattr(bpy.types, "ARAPGS_PT_main")
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    assert prefs.handle_radius > 0
