@@ -82,6 +82,7 @@ def test_euler_matches_scipy():
     q = rng.normal(size=(500, 4)) * rng.uniform(0.5, 2.0, size=(500, 1))  # un-normalised, as files store them
     q[:3] = [[1, 0, 0, 0], [0.7071, 0, 0.7071, 0], [0.7071, 0, -0.7071, 0]]  # identity and gimbal lock
     euler = disp.matrices_to_euler_xyz(disp.quaternion_matrices(q))
+    np.testing.assert_allclose(disp.quaternions_to_euler_xyz(q), euler, atol=1e-5)
     # Blender's XYZ Euler is scipy's extrinsic "xyz": R = Rz Ry Rx.
     expected = Rotation.from_quat(q[:, [1, 2, 3, 0]]).as_matrix()
     got = Rotation.from_euler("xyz", euler.astype(np.float64)).as_matrix()

@@ -40,6 +40,12 @@ def enable_addon(mode, value):
     return module
 
 
+def default_checks():
+    """Every check file except the one that needs a package without the native module."""
+    names = sorted(n for n in os.listdir(HERE) if n.startswith("check_") and n.endswith(".py"))
+    return [os.path.join(HERE, n) for n in names if n != "check_no_native.py"]
+
+
 def main():
     mode, value, pytest_args = parse(sys.argv)
     module = enable_addon(mode, value)
@@ -49,7 +55,7 @@ def main():
     import pytest
 
     args = ["-q", "-p", "no:cacheprovider", "--rootdir", HERE, "--confcutdir", HERE,
-            "-o", "python_files=check_*.py"] + (pytest_args or [HERE])
+            "-o", "python_files=check_*.py"] + (pytest_args or default_checks())
     sys.exit(pytest.main(args, plugins=[blender_fixtures]))
 
 

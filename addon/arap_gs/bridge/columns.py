@@ -50,13 +50,19 @@ def scene_columns(scene):
     """``{name: (N,) array}`` of every property but x, y, z (standard then extras).
 
     Arrays are C-contiguous (ready for ``foreach_set``); extras keep their dtype.
+    Each grouped attribute is transposed once, so a column is a contiguous row
+    of that copy (a strided column copy per property is many times slower).
     """
     columns = {}
+    rows = {}
     for name in standard_column_names(scene.sh_degree, scene.has_normals):
         field, component = column_slot(name)
-        values = getattr(scene, field)
-        column = values if component is None else values[:, component]
-        columns[name] = np.ascontiguousarray(column, dtype=np.float32)
+        if component is None:
+            columns[name] = np.ascontiguousarray(getattr(scene, field), dtype=np.float32)
+            continue
+        if field not in rows:
+            rows[field] = np.ascontiguousarray(getattr(scene, field).T, dtype=np.float32)
+        columns[name] = rows[field][component]
     for name in scene.extra_names:
         columns[name] = np.ascontiguousarray(scene.extra(name))
     return columns

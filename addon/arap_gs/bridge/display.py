@@ -22,7 +22,8 @@ DISPLAY_ATTRIBUTES = {COLOR: "FLOAT_COLOR", SCALE: "FLOAT_VECTOR", ROTATION: "FL
 def srgb_to_linear(c):
     """sRGB-encoded values in [0, 1] -> scene-linear (IEC 61966-2-1)."""
     c = np.asarray(c, dtype=np.float32)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4).astype(np.float32)
+    curve = np.power((c + np.float32(0.055)) / np.float32(1.055), np.float32(2.4))
+    return np.where(c <= 0.04045, c / np.float32(12.92), curve).astype(np.float32)
 
 
 def linear_to_srgb(c):
@@ -31,12 +32,14 @@ def linear_to_srgb(c):
 
 
 def sigmoid(x):
-    return (1.0 / (1.0 + np.exp(-np.asarray(x, dtype=np.float64)))).astype(np.float32)
+    x = np.asarray(x, dtype=np.float32)
+    with np.errstate(over="ignore"):
+        return (1.0 / (1.0 + np.exp(-x))).astype(np.float32)
 
 
 def display_color(f_dc, opacity):
     """(N, 4): 3DGS colours are sRGB-encoded; Blender materials want linear."""
-    rgb = np.clip(0.5 + SH_C0 * np.asarray(f_dc, dtype=np.float32), 0.0, 1.0)
+    rgb = np.clip(np.float32(0.5) + np.float32(SH_C0) * np.asarray(f_dc, dtype=np.float32), 0.0, 1.0)
     out = np.empty((rgb.shape[0], 4), dtype=np.float32)
     out[:, :3] = srgb_to_linear(rgb)
     out[:, 3] = sigmoid(opacity)
@@ -44,41 +47,82 @@ def display_color(f_dc, opacity):
 
 
 def quaternion_matrices(rotations):
-    """(N, 4) quaternions w, x, y, z (any norm) -> (N, 3, 3) rotation matrices."""
-    q = np.asarray(rotations, dtype=np.float64)
-    norm = np.linalg.norm(q, axis=1, keepdims=True)
-    q = np.where(norm > 0, q / np.where(norm > 0, norm, 1), [1.0, 0.0, 0.0, 0.0])
-    w, x, y, z = q.T
-    m = np.empty((q.shape[0], 3, 3))
-    m[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    m[:, 0, 1] = 2 * (x * y - w * z)
-    m[:, 0, 2] = 2 * (x * z + w * y)
-    m[:, 1, 0] = 2 * (x * y + w * z)
-    m[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    m[:, 1, 2] = 2 * (y * z - w * x)
-    m[:, 2, 0] = 2 * (x * z - w * y)
-    m[:, 2, 1] = 2 * (y * z + w * x)
-    m[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    """(N, 4) quaternions w, x, y, z (any norm) -> (N, 3, 3) float32 rotation matrices.
+
+    A zero quaternion gives the identity. Uses R = I + 2 (w [v]x + [v]x^2) / |q|^2,
+    which needs no explicit normalisation.
+    """
+    q = np.asarray(rotations, dtype=np.float32)
+    w, x, y, z = (np.ascontiguousarray(c) for c in q.T)
+    norm2 = w * w + x * x + y * y + z * z
+    s = np.divide(2.0, norm2, out=np.zeros_like(norm2), where=norm2 > 0)
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    m = np.empty((q.shape[0], 3, 3), dtype=np.float32)
+    m[:, 0, 0] = 1 - (yy + zz)
+    m[:, 0, 1] = xy - wz
+    m[:, 0, 2] = xz + wy
+    m[:, 1, 0] = xy + wz
+    m[:, 1, 1] = 1 - (xx + zz)
+    m[:, 1, 2] = yz - wx
+    m[:, 2, 0] = xz - wy
+    m[:, 2, 1] = yz + wx
+    m[:, 2, 2] = 1 - (xx + yy)
     return m
 
 
 def matrices_to_euler_xyz(m):
-    """(N, 3, 3) rotations -> (N, 3) Blender XYZ Euler angles (R = Rz @ Ry @ Rx)."""
-    sy = np.clip(-m[:, 2, 0], -1.0, 1.0)
-    ey = np.arcsin(sy)
-    cy = np.sqrt(m[:, 0, 0] ** 2 + m[:, 1, 0] ** 2)
+    """(N, 3, 3) rotations -> (N, 3) float32 Blender XYZ Euler angles (R = Rz @ Ry @ Rx)."""
+    m = np.asarray(m, dtype=np.float32)
+    out = np.empty((m.shape[0], 3), dtype=np.float32)
+    cy = np.hypot(m[:, 0, 0], m[:, 1, 0])
     regular = cy > 1e-6
-    ex = np.where(regular, np.arctan2(m[:, 2, 1], m[:, 2, 2]), np.arctan2(-m[:, 1, 2], m[:, 1, 1]))
-    ez = np.where(regular, np.arctan2(m[:, 1, 0], m[:, 0, 0]), 0.0)
-    return np.stack([ex, ey, ez], axis=1).astype(np.float32)
+    out[:, 1] = np.arctan2(-m[:, 2, 0], cy)
+    out[:, 0] = np.where(regular, np.arctan2(m[:, 2, 1], m[:, 2, 2]), np.arctan2(-m[:, 1, 2], m[:, 1, 1]))
+    out[:, 2] = np.where(regular, np.arctan2(m[:, 1, 0], m[:, 0, 0]), 0.0)
+    return out
+
+
+def quaternions_to_euler_xyz(rotations):
+    """(N, 4) quaternions w, x, y, z (any norm) -> (N, 3) float32 XYZ Euler angles.
+
+    The same as ``matrices_to_euler_xyz(quaternion_matrices(q))`` but computes
+    only the five matrix entries the angles need (1M Gaussians: ~0.1 s).
+    """
+    q = np.asarray(rotations, dtype=np.float32)
+    w, x, y, z = (np.ascontiguousarray(c) for c in q.T)
+    norm2 = w * w + x * x + y * y + z * z
+    s = np.divide(2.0, norm2, out=np.zeros_like(norm2), where=norm2 > 0)
+    m00 = 1 - (y * y + z * z) * s
+    m10 = (x * y + w * z) * s
+    m20 = (x * z - w * y) * s
+    m21 = (y * z + w * x) * s
+    m22 = 1 - (x * x + y * y) * s
+    cy = np.hypot(m00, m10)
+    regular = cy > 1e-6
+    out = np.empty((q.shape[0], 3), dtype=np.float32)
+    out[:, 1] = np.arctan2(-m20, cy)
+    out[:, 0] = np.arctan2(m21, m22)
+    out[:, 2] = np.arctan2(m10, m00)
+    if not regular.all():  # gimbal lock: put the whole rotation about X
+        m12 = ((y * z - w * x) * s)[~regular]
+        m11 = (1 - (x * x + z * z) * s)[~regular]
+        out[~regular, 0] = np.arctan2(-m12, m11)
+        out[~regular, 2] = 0.0
+    return out
 
 
 def display_attributes(f_dc, opacity, log_scales, rotations):
     """``{attribute name: array}`` for :data:`DISPLAY_ATTRIBUTES` (shapes above)."""
     log_scales = np.asarray(log_scales, dtype=np.float32)
+    with np.errstate(over="ignore"):  # huge log-scales exist in real files: inf is the honest value
+        scale = np.exp(log_scales)
+        radius = np.exp(log_scales.mean(axis=1))
     return {
         COLOR: display_color(f_dc, opacity),
-        SCALE: np.exp(log_scales).astype(np.float32),
-        ROTATION: matrices_to_euler_xyz(quaternion_matrices(rotations)),
-        RADIUS: np.exp(log_scales.mean(axis=1)).astype(np.float32),
+        SCALE: scale,
+        ROTATION: quaternions_to_euler_xyz(rotations),
+        RADIUS: radius,
     }
