@@ -60,6 +60,10 @@ def __getattr__(name):
     module = importlib.import_module(f".{module_name}", __name__)
     value = getattr(module, name)
     globals()[name] = value
+    # Importing a submodule binds its name in this package (arap_gs.deform = the module);
+    # where a public function has that name, the function must win.
+    if module_name in _EXPORTS and _EXPORTS[module_name] == module_name:
+        globals()[module_name] = getattr(module, module_name)
     return value
 
 
