@@ -120,3 +120,39 @@ def test_standard_layout_export(fresh, data, tmp_path, addon):
     for field in ("means", "normals", "f_dc", "f_rest", "opacity", "log_scales", "rotations"):
         np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
     np.testing.assert_array_equal(a.extra("transform"), b.extra("transform"))
+
+
+def test_export_of_a_moved_object_equals_the_engine_transform(fresh, data, tmp_path, addon):
+    from arap_gs.blender.adapter import splat_object as so
+
+    source = data("fruit_drops/fruit_drops_minimal.ply")
+    obj = import_file(source, axis="Y_DOWN")
+    obj.rotation_euler = (obj.rotation_euler.x + 0.4, 0.3, -1.1)
+    obj.location = (0.5, -2.0, 1.0)
+    obj.scale = (2.0, 2.0, 2.0)
+    bpy.context.view_layer.update()
+    out = tmp_path / "moved.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out)) == {"FINISHED"}
+
+    # The matrix from the file's axes to the placed object's, computed here independently.
+    axis = np.eye(4)
+    axis[1:3, 1:3] = [[0, 1], [-1, 0]]  # rotation of -90 degrees about X
+    matrix = np.linalg.inv(axis) @ np.array(obj.matrix_world)
+    np.testing.assert_allclose(so.data_transform(obj), matrix, atol=1e-6)
+
+    exported, rest = addon.load_ply(out), addon.load_ply(source)
+    expected = addon.transform_scene(rest.copy(), matrix)
+    np.testing.assert_allclose(exported.means, rest.means @ matrix[:3, :3].T + matrix[:3, 3], atol=1e-5)
+    np.testing.assert_allclose(exported.log_scales, rest.log_scales + np.log(2.0), atol=1e-5)
+    for field in ("means", "rotations", "log_scales", "f_rest", "f_dc", "opacity"):
+        np.testing.assert_allclose(getattr(exported, field), getattr(expected, field), atol=1e-5, err_msg=field)
+    np.testing.assert_array_equal(exported.extra("transform"), rest.extra("transform"))
+
+
+def test_export_without_transform_keeps_the_data(fresh, data, tmp_path):
+    source = data("playbot/playbot_lod5.ply")
+    obj = import_file(source)
+    obj.location = (3.0, 0.0, 0.0)
+    out = tmp_path / "kept.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out), apply_transform=False) == {"FINISHED"}
+    assert out.read_bytes() == source.read_bytes()

@@ -68,12 +68,8 @@ def export_scene(obj, apply_transform=True, keep_layout=True):
     matrix = so.data_transform(obj)
     if np.allclose(matrix, np.eye(4), atol=IDENTITY_TOLERANCE):
         return scene
-    try:
-        from .. import transform_scene
-    except (ImportError, AttributeError):
-        raise ValueError(
-            f"{obj.name!r} is moved, rotated or scaled since import, and this build of the engine cannot "
-            "bake transforms (arap_gs.transform_scene is missing); export with Apply Transform off") from None
+    from .. import transform_scene
+
     return transform_scene(scene, matrix)
 
 
