@@ -14,10 +14,10 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import panels, properties
-from .operators import io_ply
+from . import live, panels, properties
+from .operators import edit, io_ply
 
-CLASSES = properties.CLASSES + io_ply.CLASSES + panels.CLASSES
+CLASSES = properties.CLASSES + io_ply.CLASSES + edit.CLASSES + panels.CLASSES
 MENUS = io_ply.MENUS
 
 
@@ -27,9 +27,11 @@ def register():
     properties.register_properties()
     for menu, draw in MENUS:
         menu.append(draw)
+    live.register()
 
 
 def unregister():
+    live.unregister()
     for menu, draw in reversed(MENUS):
         menu.remove(draw)
     properties.unregister_properties()

@@ -97,3 +97,128 @@ def check_not_source(obj, settings):
     if os.path.samefile(settings.filepath, source):
         raise ValueError(f"{settings.filepath} is the file {obj.name!r} was imported from; choose another "
                          "name or enable 'Overwrite Source' to replace it")
+
+
+# --- handles ---------------------------------------------------------------------------------
+
+PLACEMENTS = ("CURSOR", "SELECTED", "NEAREST")
+DEFAULT_RADIUS_FRACTION = 0.15
+
+
+def _splat(obj):
+    """The splat object itself, or the splat a handle belongs to."""
+    from .adapter import handles as ah
+
+    if obj is not None and getattr(obj, "arap_gs_handle", None) is not None and obj.arap_gs_handle.is_handle:
+        obj = ah.handle_settings(obj).splat
+    so.record(obj)
+    return obj
+
+
+def default_radius(splat):
+    from .adapter import handles as ah
+    from .properties import preferences
+
+    prefs = preferences()
+    fraction = prefs.handle_radius if prefs is not None else DEFAULT_RADIUS_FRACTION
+    return fraction * ah.splat_extent(splat)
+
+
+def handle_placement(splat, at="CURSOR", location=None):
+    """(local position (3,), radius or None) of a new handle, in the splat's frame.
+
+    at: CURSOR (the 3D cursor), SELECTED (the centroid of the vertices selected
+    in edit mode; the radius then covers them), NEAREST (the Gaussian nearest
+    to the 3D cursor); ``location`` (world, 3 floats) overrides the cursor.
+    """
+    from .adapter import handles as ah
+
+    if at not in PLACEMENTS:
+        raise ValueError(f"at: expected one of {', '.join(PLACEMENTS)}, got {at!r}")
+    cursor = location if location is not None else _context().scene.cursor.location
+    local_cursor = ah.to_local_point(splat, tuple(cursor))
+    if at == "CURSOR":
+        return local_cursor, None
+    if at == "NEAREST":
+        return ah.nearest_gaussian(splat, local_cursor), None
+    points = ah.selected_points(splat)
+    if len(points) == 0:
+        raise ValueError(f"no Gaussians of {splat.name!r} are selected: select some in Edit Mode first")
+    center = points.mean(axis=0)
+    spread = float(np.sqrt(((points - center) ** 2).sum(axis=1)).max())
+    return center, (1.05 * spread if spread > 0 else None)
+
+
+def add_handle(splat, kind="DRAG", at="CURSOR", radius=None, location=None):
+    """Adds a handle empty (kind DRAG or ANCHOR) to a splat object; returns it.
+
+    ``radius`` is in the splat's local frame (default: the selection's spread
+    for SELECTED, else the preference's fraction of the splat's size).
+    """
+    from .adapter import handles as ah
+
+    splat = _splat(splat)
+    position, suggested = handle_placement(splat, at, location)
+    radius = radius or suggested or default_radius(splat)
+    return ah.create_handle(splat, kind, position, radius)
+
+
+def handles(splat):
+    from .adapter import handles as ah
+
+    return ah.handles_of(_splat(splat))
+
+
+def handles_to_rest(splat):
+    """Moves every handle back to its rest pose (the edit then does nothing)."""
+    from .adapter import handles as ah
+
+    for empty in ah.handles_of(_splat(splat)):
+        ah.move_to_rest(empty)
+
+
+# --- the edit --------------------------------------------------------------------------------
+
+
+def recipe(splat):
+    """The edit as the engine's recipe (dict; lengths in the splat's local frame)."""
+    from .adapter import edit
+
+    return edit.recipe_of(_splat(splat))[0]
+
+
+def write_recipe(splat, filepath):
+    """Writes the edit as a JSON recipe (``python3 -m arap_gs deform`` reads it)."""
+    import json
+
+    text = json.dumps(recipe(splat), indent=2)
+    temporary = os.fspath(filepath) + ".tmp"
+    with open(temporary, "w", encoding="utf-8") as f:
+        f.write(text + "\n")
+    os.replace(temporary, filepath)
+    return filepath
+
+
+def deform(splat, progress=None):
+    """Deforms the splat from its rest state by its handles; returns a summary dict.
+
+    ``progress(stage, fraction)`` is called as the engine works; returning True
+    cancels (arap_gs.Cancelled; the object is then unchanged).
+    """
+    from .adapter import edit
+
+    return edit.deform(_splat(splat), progress)[0]
+
+
+def reset(splat):
+    """Restores the splat's rest state (the handles stay where they are)."""
+    from .adapter import edit
+
+    return edit.reset(_splat(splat))
+
+
+def live_update(splat, full=True):
+    """One live-mode update from the handles' current poses (what the timer does)."""
+    from .adapter import edit
+
+    return edit.live_step(_splat(splat), full=full)

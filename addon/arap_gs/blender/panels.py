@@ -1,11 +1,13 @@
 """The sidebar panel "ARAP-GS" (View3D > Sidebar): status, display, handles,
 edit parameters and the buttons. Drawing only: every button is an operator."""
 
+import json
 import textwrap
 
 import bpy
 
 from .. import native
+from .adapter import handles as ah
 from .adapter import splat_object as so
 
 
@@ -41,7 +43,9 @@ class ARAPGS_PT_main(bpy.types.Panel):
         layout = self.layout
         if not native.native_available():
             draw_native_missing(layout)
-        layout.operator("arap_gs.import_ply", text="Import Splat", icon="IMPORT")
+        row = layout.row(align=True)
+        row.operator("arap_gs.import_ply", text="Import", icon="IMPORT")
+        row.operator("arap_gs.export_ply", text="Export", icon="EXPORT")
         obj = active_splat(context)
         if obj is None:
             layout.label(text="Select a splat object", icon="INFO")
@@ -52,7 +56,92 @@ class ARAPGS_PT_main(bpy.types.Panel):
         row = box.row(align=True)
         row.prop(s, "display_quality", text="Quality", toggle=True)
         row.prop(s, "splat_size", text="Size")
-        layout.operator("arap_gs.export_ply", text="Export Splat", icon="EXPORT")
 
 
-CLASSES = (ARAPGS_PT_main,)
+class ARAPGS_PT_handles(bpy.types.Panel):
+    bl_idname = "ARAPGS_PT_handles"
+    bl_label = "Handles"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "ARAP-GS"
+    bl_parent_id = "ARAPGS_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return active_splat(context) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        splat = active_splat(context)
+        row = layout.row(align=True)
+        op = row.operator("arap_gs.add_handle", text="Drag", icon="ADD")
+        op.kind, op.at = "DRAG", "SELECTED" if context.mode == "EDIT_MESH" else "CURSOR"
+        op = row.operator("arap_gs.add_handle", text="Anchor", icon="PINNED")
+        op.kind, op.at = "ANCHOR", "SELECTED" if context.mode == "EDIT_MESH" else "CURSOR"
+        op = row.operator("arap_gs.add_handle", text="", icon="SNAP_VERTEX")
+        op.kind, op.at = "DRAG", "NEAREST"
+        handles = ah.handles_of(splat)
+        if not handles:
+            layout.label(text="No handles yet: place the 3D cursor and add one")
+            return
+        column = layout.column(align=True)
+        for empty in handles:
+            row = column.row(align=True)
+            icon = "PINNED" if empty.arap_gs_handle.kind == "ANCHOR" else "EMPTY_ARROWS"
+            active = context.active_object == empty
+            row.operator("arap_gs.select_handle", text=empty.name, icon=icon, depress=active).name = empty.name
+            row.prop(empty, "empty_display_size", text="r")
+            row.operator("arap_gs.remove_handle", text="", icon="X").name = empty.name
+        row = layout.row(align=True)
+        row.operator("arap_gs.handles_to_rest", icon="LOOP_BACK")
+        row.operator("arap_gs.set_handle_rest", icon="CHECKMARK")
+
+
+class ARAPGS_PT_edit(bpy.types.Panel):
+    bl_idname = "ARAPGS_PT_edit"
+    bl_label = "Deform"
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "ARAP-GS"
+    bl_parent_id = "ARAPGS_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return active_splat(context) is not None
+
+    def draw(self, context):
+        layout = self.layout
+        splat = active_splat(context)
+        s = so.settings(splat)
+        row = layout.row(align=True)
+        row.scale_y = 1.4
+        row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
+        row.operator("arap_gs.reset", icon="FILE_REFRESH")
+        layout.prop(s, "live", icon="PLAY", toggle=True)
+        column = layout.column(align=True)
+        for name in ("nodes", "k", "k_interp", "iterations", "seed"):
+            column.prop(s, name)
+        layout.prop(s, "weights")
+        layout.prop(s, "interpolation")
+        layout.prop(s, "use_region")
+        if s.use_region:
+            layout.prop(s, "region_min")
+            layout.prop(s, "region_max")
+        layout.operator("arap_gs.write_recipe", icon="TEXT")
+        draw_report(layout, s.last_report, so.has_rest_copies(splat))
+
+
+def draw_report(layout, text, edited):
+    if not text:
+        layout.label(text="Edited" if edited else "Not edited", icon="INFO")
+        return
+    summary = json.loads(text)
+    box = layout.box()
+    box.label(text=f"{summary.get('moved_gaussians', 0):,} moved, {summary.get('nodes', 0):,} nodes, "
+                   f"{summary.get('seconds', 0):.2f} s")
+    for warning in summary.get("warnings", [])[:4]:
+        for line in textwrap.wrap(warning, 40):
+            box.label(text=line, icon="ERROR")
+
+
+CLASSES = (ARAPGS_PT_main, ARAPGS_PT_handles, ARAPGS_PT_edit)

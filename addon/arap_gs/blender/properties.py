@@ -18,6 +18,13 @@ def _display_changed(self, context):
         display.set_display(obj, self.display_quality, self.splat_size)
 
 
+def _edit_changed(self, context):
+    """Edit parameters changed: a cached live solver no longer matches."""
+    from .adapter import splat_object
+
+    splat_object.new_edit_token(self.id_data)
+
+
 def _live_changed(self, context):
     from . import live
 
@@ -51,22 +58,33 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
                               default=1.0, min=0.01, soft_max=4.0, update=_display_changed)
 
     nodes: IntProperty(name="Nodes", description="Number of deformation nodes sampled from the Gaussians",
-                       default=16384, min=4, soft_max=65536)
+                       default=16384, min=4, soft_max=65536, update=_edit_changed)
     k: IntProperty(name="Graph Neighbours", description="Neighbours of each node in the ARAP graph",
-                   default=32, min=2, max=128)
+                   default=32, min=2, max=128, update=_edit_changed)
     k_interp: IntProperty(name="Skinning Neighbours",
                           description="Nodes that move each Gaussian (interpolation neighbours)",
-                          default=8, min=1, max=64)
+                          default=8, min=1, max=64, update=_edit_changed)
     iterations: IntProperty(name="Iterations", description="ARAP local/global iterations per solve",
-                            default=16, min=1, max=500)
+                            default=16, min=1, max=500, update=_edit_changed)
     seed: IntProperty(name="Seed", description="Seed of the node sampling (same seed, same nodes)",
-                      default=0, min=0)
+                      default=0, min=0, update=_edit_changed)
+    weights: EnumProperty(
+        name="Edge Weights", description="Weights of the ARAP graph's edges",
+        items=[("gaussian", "Gaussian", "Edges weighted by a Gaussian of their rest length"),
+               ("uniform", "Uniform", "Every edge counts the same")],
+        default="gaussian", update=_edit_changed)
+    interpolation: EnumProperty(
+        name="Interpolation", description="How the nodes' motion is carried to every Gaussian",
+        items=[("rigid", "Rigid", "Blended rigid node motions: Gaussians rotate, sizes are kept"),
+               ("affine", "Affine", "Blended node affine motions: Gaussians may stretch with the edit"),
+               ("paper", "Paper", "The ARAP-GS paper's softmax blend of node motions")],
+        default="rigid", update=_edit_changed)
     use_region: BoolProperty(name="Limit to Region",
-                             description="Deform only the Gaussians inside a box (local frame)", default=False)
+                             description="Deform only the Gaussians inside a box (local frame)", default=False, update=_edit_changed)
     region_min: FloatVectorProperty(name="Region Min", description="Box corner, in the splat's local frame",
-                                    size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ")
+                                    size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ", update=_edit_changed)
     region_max: FloatVectorProperty(name="Region Max", description="Box corner, in the splat's local frame",
-                                    size=3, default=(1.0, 1.0, 1.0), subtype="XYZ")
+                                    size=3, default=(1.0, 1.0, 1.0), subtype="XYZ", update=_edit_changed)
     live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation)",
                        default=False, update=_live_changed)
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")

@@ -6,7 +6,7 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ...bridge.settings import ExportSettings, ImportSettings
 from .. import api
-from ..adapter import splat_object as so
+from ..panels import active_splat
 from .common import USER_ERRORS, report_failure
 
 AXIS_ITEMS = [
@@ -83,10 +83,10 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
-        return so.is_splat(context.active_object)
+        return active_splat(context) is not None
 
     def invoke(self, context, event):
-        obj = context.active_object
+        obj = active_splat(context)
         if not self.filepath and obj is not None:
             self.filepath = bpy.path.ensure_ext(f"{obj.name}_edited", ".ply")
         return ExportHelper.invoke(self, context, event)
@@ -95,7 +95,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
         try:
             settings = ExportSettings(filepath=self.filepath, apply_transform=self.apply_transform,
                                       layout=self.layout, ascii=self.ascii, overwrite_source=self.overwrite_source)
-            api.export_ply(context.active_object, settings.filepath, settings)
+            api.export_ply(active_splat(context), settings.filepath, settings)
         except USER_ERRORS as exc:
             return report_failure(self, exc)
         self.report({"INFO"}, f"Wrote {settings.filepath}")

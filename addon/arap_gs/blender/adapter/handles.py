@@ -1,0 +1,131 @@
+"""Handle empties of a splat object.
+
+Handles are empties *parented* to their splat object (with an identity parent
+inverse), so they follow it when the object is moved and are listed under it
+in the Outliner; moving a splat object therefore never deforms it. Each empty
+remembers its rest pose in the splat's local frame (``arap_gs_handle.rest_matrix``)
+and its radius is its display size (a sphere for drags, a cube for anchors).
+All matrices here are numpy (4, 4) float64, local = splat frame.
+"""
+
+import bpy
+import numpy as np
+from mathutils import Matrix
+
+from ...bridge import handles as bh
+from . import splat_object as so
+
+DISPLAY = {"DRAG": "SPHERE", "ANCHOR": "CUBE"}
+
+
+def handle_settings(empty):
+    return empty.arap_gs_handle
+
+
+def is_handle_of(empty, splat):
+    s = getattr(empty, "arap_gs_handle", None)
+    return s is not None and s.is_handle and s.splat == splat
+
+
+def handles_of(splat):
+    """The handle empties of a splat object, by name."""
+    return sorted((o for o in splat.children if is_handle_of(o, splat)), key=lambda o: o.name)
+
+
+def local_matrix(splat, empty):
+    """The empty's current transform in the splat's local frame."""
+    return np.linalg.inv(np.array(splat.matrix_world, dtype=np.float64)) @ np.array(empty.matrix_world,
+                                                                                      dtype=np.float64)
+
+
+def rest_matrix(empty):
+    return np.array(handle_settings(empty).rest_matrix, dtype=np.float64).reshape(4, 4)
+
+
+def radius(empty):
+    return bh.rest_radius(empty.empty_display_size, rest_matrix(empty))
+
+
+def create_handle(splat, kind, local_position, radius_local):
+    """A new handle empty at ``local_position`` (3,) in the splat frame, unrotated, unit scale."""
+    if kind not in DISPLAY:
+        raise ValueError(f"handle kind: expected DRAG or ANCHOR, got {kind!r}")
+    if not radius_local > 0:
+        raise ValueError(f"handle radius must be > 0, got {radius_local}")
+    name = f"{splat.name}.{kind.lower()}"
+    empty = bpy.data.objects.new(name, None)
+    empty.empty_display_type = DISPLAY[kind]
+    empty.empty_display_size = float(radius_local)
+    empty.show_name = True
+    empty.show_in_front = True
+    for collection in splat.users_collection:
+        collection.objects.link(empty)
+    empty.parent = splat
+    empty.matrix_parent_inverse = Matrix.Identity(4)
+    local = np.eye(4)
+    local[:3, 3] = local_position
+    empty.matrix_basis = Matrix(local.tolist())
+    s = handle_settings(empty)
+    s.is_handle, s.kind, s.splat = True, kind, splat
+    s.rest_matrix = local.reshape(-1).tolist()
+    return empty
+
+
+def set_rest(empty):
+    """The empty's current pose becomes its rest pose (moving it there deforms nothing)."""
+    splat = handle_settings(empty).splat
+    handle_settings(empty).rest_matrix = local_matrix(splat, empty).reshape(-1).tolist()
+
+
+def move_to_rest(empty):
+    splat = handle_settings(empty).splat
+    world = np.array(splat.matrix_world, dtype=np.float64) @ rest_matrix(empty)
+    empty.matrix_world = Matrix(world.tolist())
+
+
+def recipe_handles(splat):
+    """(recipe handle dicts in the splat frame, warnings) of every handle of ``splat``."""
+    entries, warnings = [], []
+    for empty in handles_of(splat):
+        s = handle_settings(empty)
+        entry, w = bh.handle_entry(s.kind.lower(), rest_matrix(empty), local_matrix(splat, empty), radius(empty),
+                                   name=empty.name)
+        entries.append(entry)
+        warnings += [f"{empty.name}: {m}" for m in w]
+    return entries, warnings
+
+
+# --- where to put a new handle ---------------------------------------------------------------
+
+
+def to_local_point(splat, world_point):
+    m = np.linalg.inv(np.array(splat.matrix_world, dtype=np.float64))
+    return m[:3, :3] @ np.asarray(world_point, dtype=np.float64) + m[:3, 3]
+
+
+def selected_points(splat):
+    """(M, 3) local positions of the vertices selected in edit mode (or last edit-mode selection)."""
+    if splat.mode == "EDIT":
+        splat.update_from_editmode()
+    mesh = splat.data
+    n = len(mesh.vertices)
+    selected = np.zeros(n, dtype=bool)
+    mesh.vertices.foreach_get("select", selected)
+    return so.read_positions(mesh)[selected].astype(np.float64)
+
+
+def nearest_gaussian(splat, local_point):
+    """Local position of the Gaussian centre nearest to ``local_point``."""
+    positions = so.read_positions(splat.data)
+    if len(positions) == 0:
+        raise ValueError(f"{splat.name!r} has no Gaussians")
+    d2 = ((positions - np.asarray(local_point, dtype=np.float32)) ** 2).sum(axis=1)
+    return positions[int(np.argmin(d2))].astype(np.float64)
+
+
+def splat_extent(splat):
+    """Diagonal of the splat's bounding box in its local frame (for default radii)."""
+    positions = so.read_positions(splat.data)
+    if len(positions) == 0:
+        return 1.0
+    return float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0))) or 1.0
