@@ -46,7 +46,8 @@ def addon_zip():
     return pathlib.Path(proc.stdout.strip().splitlines()[-1])
 
 
-IN_BLENDER_CHECKS = ["check_install.py", "check_io.py"]
+# Every tests/blender/check_*.py but check_no_native.py (run.py's default set).
+IN_BLENDER_CHECKS = sorted(p.name for p in CHECKS.glob("check_*.py") if p.name != "check_no_native.py")
 
 
 def test_installed_zip_in_blender(tmp_path, addon_zip):
