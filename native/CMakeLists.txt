@@ -16,10 +16,12 @@ arapgs_area(spatial)
 target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
 arapgs_area(deform)
 target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(render)
+target_link_libraries(arapgs_render PUBLIC arapgs_core)
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_deform arapgs_io arapgs_spatial arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_io arapgs_spatial arapgs_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
