@@ -7,6 +7,7 @@
     api.py          the scripting API (what the operators call)
     panels.py       the sidebar panel "ARAP-GS"
     live.py         live mode: depsgraph handler + timer
+    render_engine.py  the render engine "Gaussian Splat" (F12 with the native rasterizer)
 
 Classes are registered from one tuple, :data:`CLASSES`. Nothing here needs the
 native engine to register: without it the panel says why and what to do.
@@ -14,10 +15,10 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import live, panels, properties
+from . import live, panels, properties, render_engine
 from .operators import edit, io_ply
 
-CLASSES = properties.CLASSES + io_ply.CLASSES + edit.CLASSES + panels.CLASSES
+CLASSES = properties.CLASSES + io_ply.CLASSES + edit.CLASSES + panels.CLASSES + render_engine.CLASSES
 MENUS = io_ply.MENUS
 
 
@@ -27,11 +28,13 @@ def register():
     properties.register_properties()
     for menu, draw in MENUS:
         menu.append(draw)
+    render_engine.add_to_panels()
     live.register()
 
 
 def unregister():
     live.unregister()
+    render_engine.remove_from_panels()
     for menu, draw in reversed(MENUS):
         menu.remove(draw)
     properties.unregister_properties()

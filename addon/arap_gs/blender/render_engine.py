@@ -1,0 +1,73 @@
+"""The render engine "Gaussian Splat": F12 and ``blender -b file.blend -f 1``
+render the visible splat objects with the native rasterizer (real 3DGS
+images with view-dependent SH colour, not the viewport approximation) from the
+scene camera, over the world colour (or transparent with Film > Transparent).
+
+Only splat objects are drawn; other objects are ignored. Pixels are written
+scene-linear, so with the Standard view transform the saved image equals the
+3DGS render.
+"""
+
+import bpy
+
+from .. import native
+from .adapter import render_view
+
+
+class ARAPGS_RenderEngine(bpy.types.RenderEngine):
+    bl_idname = "ARAPGS_SPLAT"
+    bl_label = "Gaussian Splat"
+    bl_use_preview = False
+    bl_use_postprocess = True
+
+    def render(self, depsgraph):
+        try:
+            pixels, width, height = render_depsgraph(depsgraph, self.update_stats)
+        except (ValueError, RuntimeError, ImportError) as exc:
+            self.report({"ERROR"}, native.native_error() if not native.native_available() else str(exc))
+            return
+        result = self.begin_result(0, 0, width, height)
+        result.layers[0].passes["Combined"].rect = pixels
+        self.end_result(result)
+
+
+def render_depsgraph(depsgraph, status=None):
+    """(pixels (H*W, 4), width, height) of the depsgraph's scene seen by its camera."""
+    from .. import render as rasterize
+    from ..bridge import camera as bc
+    from ..bridge import display as disp
+
+    scene = depsgraph.scene
+    camera = bc.opencv_camera(render_view.blender_camera(scene, scene.camera), name=scene.camera.name)
+    if status:
+        status("", "Gathering splats")
+    splats = render_view.scene_for_render(depsgraph)
+    transparent = scene.render.film_transparent
+    background = [0.0, 0.0, 0.0] if transparent else disp.linear_to_srgb(render_view.world_background(scene))
+    if status:
+        status("", f"Rasterizing {splats.count:,} Gaussians")
+    image = rasterize(splats, camera, background=[float(c) for c in background])
+    return render_view.to_render_pixels(image["rgb"], image["alpha"], transparent), camera.width, camera.height
+
+
+def _compatible_panels():
+    """Blender's own panels that make sense for this engine (output, dimensions, camera, world colour)."""
+    wanted = {"RENDER_PT_format", "RENDER_PT_frame_range", "RENDER_PT_output", "RENDER_PT_color_management",
+              "RENDER_PT_film", "DATA_PT_lens", "DATA_PT_camera", "DATA_PT_context_camera", "WORLD_PT_context_world",
+              "EEVEE_WORLD_PT_surface", "WORLD_PT_world"}
+    return [getattr(bpy.types, name) for name in wanted if hasattr(bpy.types, name)]
+
+
+CLASSES = (ARAPGS_RenderEngine,)
+
+
+def add_to_panels():
+    for panel in _compatible_panels():
+        if hasattr(panel, "COMPAT_ENGINES"):
+            panel.COMPAT_ENGINES.add(ARAPGS_RenderEngine.bl_idname)
+
+
+def remove_from_panels():
+    for panel in _compatible_panels():
+        if hasattr(panel, "COMPAT_ENGINES"):
+            panel.COMPAT_ENGINES.discard(ARAPGS_RenderEngine.bl_idname)

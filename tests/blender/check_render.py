@@ -1,0 +1,140 @@
+"""The render engine "Gaussian Splat" and the Blender-to-OpenCV camera conversion."""
+
+import bpy
+import numpy as np
+import pytest
+from bpy_extras.object_utils import world_to_camera_view
+from mathutils import Vector
+
+CAMERAS = [  # sensor fit, resolution, pixel aspect, lens shift
+    ("AUTO", (1920, 1080), (1, 1), (0.1, -0.05)),
+    ("AUTO", (500, 900), (1, 1), (0.0, 0.2)),
+    ("HORIZONTAL", (600, 900), (1, 1), (-0.15, 0.0)),
+    ("VERTICAL", (640, 480), (2, 1), (0.05, 0.1)),
+    ("AUTO", (400, 300), (1, 3), (0.0, 0.0)),
+]
+
+
+def make_camera(location=(0.3, -4.0, 1.2), target=(0.0, 0.0, 0.0)):
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    bpy.context.scene.collection.objects.link(cam)
+    cam.location = location
+    cam.rotation_euler = (Vector(target) - Vector(location)).to_track_quat("-Z", "Y").to_euler()
+    bpy.context.scene.camera = cam
+    bpy.context.view_layer.update()
+    return cam
+
+
+@pytest.mark.parametrize("fit,resolution,aspect,shift", CAMERAS)
+def test_camera_projects_like_blender(fresh, fit, resolution, aspect, shift):
+    from arap_gs.blender.adapter import render_view
+    from arap_gs.bridge import camera as bc
+
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 50
+    scene.render.pixel_aspect_x, scene.render.pixel_aspect_y = aspect
+    cam = make_camera()
+    cam.data.sensor_fit = fit
+    cam.data.lens = 35.0
+    cam.data.sensor_height = 20.0
+    cam.data.shift_x, cam.data.shift_y = shift
+    bpy.context.view_layer.update()
+    camera = bc.opencv_camera(render_view.blender_camera(scene, cam))
+    w, h = camera.width, camera.height
+    assert (w, h) == (resolution[0] // 2, resolution[1] // 2)
+
+    rng = np.random.default_rng(0)
+    points = rng.uniform(-1.5, 1.5, size=(200, 3))
+    uvz = camera.project(points)
+    for p, (u, v, z) in zip(points, uvz):
+        ndc = world_to_camera_view(scene, cam, Vector(p))  # Blender's own: (0, 0) is the bottom-left corner
+        assert z == pytest.approx(ndc.z, rel=1e-6)
+        assert u == pytest.approx(ndc.x * w, abs=1e-3)
+        assert v == pytest.approx((1.0 - ndc.y) * h, abs=1e-3)
+
+
+def test_orthographic_camera_is_refused(fresh):
+    from arap_gs.blender.adapter import render_view
+
+    cam = make_camera()
+    cam.data.type = "ORTHO"
+    with pytest.raises(ValueError, match="perspective cameras only"):
+        render_view.blender_camera(bpy.context.scene, cam)
+
+
+def read_png(path):
+    image = bpy.data.images.load(str(path))
+    w, h = image.size
+    pixels = np.array(image.pixels[:], dtype=np.float32).reshape(h, w, 4)[::-1]  # row 0 at the top
+    bpy.data.images.remove(image)
+    return pixels
+
+
+def setup_render(data, tmp_path, background=(0.2, 0.4, 0.1)):
+    from arap_gs.blender import compat
+
+    assert bpy.ops.arap_gs.import_ply(filepath=str(data("playbot/playbot_lod5.ply")), axis="Y_DOWN") == {"FINISHED"}
+    obj = bpy.context.active_object
+    obj.location = (0.6, 0.0, 0.0)
+    scene = bpy.context.scene
+    scene.world = bpy.data.worlds.new("World")
+    scene.world.use_nodes = False
+    scene.world.color = background
+    scene.render.engine = "ARAPGS_SPLAT"
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 160, 120, 100
+    scene.render.image_settings.file_format = "PNG"
+    scene.render.dither_intensity = 0.0  # Blender dithers 8-bit output by default
+    scene.render.filepath = str(tmp_path / "f12.png")
+    assert scene.view_settings.view_transform == "Standard"  # set by the import
+    assert compat.eevee_engine_id() in bpy.types.RenderSettings.bl_rna.properties["engine"].enum_items.keys()
+    cam = make_camera(location=(0.6, -4.5, 0.6), target=(0.6, 0.0, 0.6))
+    return obj, cam, scene
+
+
+def test_f12_renders_the_splat_over_the_world_colour(fresh, data, tmp_path, addon):
+    from arap_gs.blender.adapter import render_view
+    from arap_gs.bridge import camera as bc
+    from arap_gs.bridge import display as disp
+
+    obj, cam, scene = setup_render(data, tmp_path)
+    assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
+    png = read_png(tmp_path / "f12.png")
+    assert png.shape == (120, 160, 4)
+
+    expected_bg = disp.linear_to_srgb(np.array(scene.world.color))
+    np.testing.assert_allclose(png[0, 0, :3], expected_bg, atol=1.5 / 255)
+    np.testing.assert_allclose(png[-1, -1, :3], expected_bg, atol=1.5 / 255)
+    covered = np.abs(png[..., :3] - expected_bg).max(axis=2) > 4 / 255
+    assert 0.02 < covered.mean() < 0.6
+
+    # Where the content is: around the projection of the splat's centre (image orientation and flips).
+    world_centre = Vector(render_view.world_scene(obj).means.mean(axis=0).tolist())
+    ndc = world_to_camera_view(scene, cam, world_centre)
+    rows, cols = np.nonzero(covered)
+    assert abs(cols.mean() - ndc.x * 160) < 16 and abs(rows.mean() - (1 - ndc.y) * 120) < 16
+
+    # The same pixels as the rasterizer called directly (8-bit PNG rounding apart).
+    camera = bc.opencv_camera(render_view.blender_camera(scene, cam))
+    direct = addon.render(render_view.world_scene(obj), camera, background=expected_bg.tolist())
+    np.testing.assert_allclose(png[..., :3], np.clip(direct["rgb"], 0, 1), atol=1.5 / 255)
+
+
+def test_transparent_film_keeps_alpha(fresh, data, tmp_path):
+    obj, cam, scene = setup_render(data, tmp_path)
+    scene.render.film_transparent = True
+    scene.render.image_settings.color_mode = "RGBA"
+    assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
+    png = read_png(tmp_path / "f12.png")
+    assert png[0, 0, 3] == 0.0 and png[..., 3].max() > 0.9
+
+
+def test_render_without_splats_reports(fresh, tmp_path):
+    scene = bpy.context.scene
+    scene.render.engine = "ARAPGS_SPLAT"
+    make_camera()
+    scene.render.resolution_x, scene.render.resolution_y = 32, 32
+    from arap_gs.blender.render_engine import render_depsgraph
+
+    with pytest.raises(ValueError, match="no visible Gaussian splat"):
+        render_depsgraph(bpy.context.evaluated_depsgraph_get())
