@@ -53,6 +53,15 @@ def import_ply(filepath, settings=None, collection=None, **options):
     return obj
 
 
+def new_splat_object(scene, name="Splat", axis="NONE", quality=False, collection=None):
+    """A splat object holding ``scene`` (an arap_gs.Scene made in memory); linked and active."""
+    context = _context()
+    collection = collection or context.collection or context.scene.collection
+    obj = so.create_splat_object(scene, name, collection, axis=axis, quality=quality)
+    _make_active(context, obj)
+    return obj
+
+
 def _make_active(context, obj):
     for other in context.view_layer.objects:
         other.select_set(False)
