@@ -56,11 +56,22 @@ def primitive_triangles(kind, matrix):
         bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=4, use_grid_fill=True)
     else:
         raise ValueError(kind)
-    bmesh.ops.triangulate(bm, faces=bm.faces[:])
+    # FIXED / EAR_CLIP: the BEAUTY default varies between runs on the sphere's quads.
+    bmesh.ops.triangulate(bm, faces=bm.faces[:], quad_method="FIXED", ngon_method="EAR_CLIP")
     bmesh.ops.transform(bm, matrix=matrix, verts=bm.verts[:])
     tris = np.array([[v.co[:] for v in face.verts] for face in bm.faces], dtype=np.float64)
     bm.free()
-    return tris
+    return canonical_order(tris)
+
+
+def canonical_order(tris):
+    """Triangles sorted by centroid, each starting at its smallest vertex (orientation kept),
+    so that the sampling does not depend on the order bmesh produced them in."""
+    keys = np.round(tris, 6)
+    first = np.array([min(range(3), key=lambda i: tuple(t[i])) for t in keys])
+    tris = np.stack([np.roll(t, -f, axis=0) for t, f in zip(tris, first)])
+    centroids = np.round(tris.mean(axis=1), 6)
+    return tris[np.lexsort(centroids.T[::-1])]
 
 
 def sample_surface(tris, count, rng):

@@ -3,7 +3,8 @@ targets, deforms, renders after, writes the edited PLYs, the recipes and a summa
 
     blender -b blend_samples/figure_and_bar.blend --python blend_samples/run_sample.py -- --out OUT_DIR
 
-Outputs in OUT_DIR: before.png, after.png, <object>_edited.ply, <object>_recipe.json,
+Outputs in OUT_DIR: before.png, after.png, <object>.ply (as loaded), <object>_edited.ply,
+<object>_recipe.json,
 summary.json (deformation summaries, timings, files). Uses the add-on from the
 user's Blender (or, if it is not installed, from this source tree).
 """
@@ -70,7 +71,9 @@ def main():
     summary = {"blend": bpy.data.filepath, "objects": {}}
     summary["render_before_s"] = render(os.path.join(args.out, "before.png"))
     for splat in [o for o in bpy.data.objects if so.is_splat(o)]:
-        entry = {"gaussians": len(splat.data.vertices), "moved_handles": move_to_demo_targets(splat)}
+        entry = {"gaussians": len(splat.data.vertices),
+                 "input": api.export_ply(splat, os.path.join(args.out, f"{splat.name}.ply")),
+                 "moved_handles": move_to_demo_targets(splat)}
         entry["deform"] = api.deform(splat)
         entry["recipe"] = api.write_recipe(splat, os.path.join(args.out, f"{splat.name}_recipe.json"))
         entry["ply"] = api.export_ply(splat, os.path.join(args.out, f"{splat.name}_edited.ply"))

@@ -5,6 +5,7 @@ Each test starts Blender in background mode with a fresh user folder
 tests/blender/run.py, which runs pytest inside Blender on tests/blender/check_*.py.
 """
 
+import json
 import os
 import pathlib
 import shutil
@@ -62,3 +63,103 @@ def test_addon_registers_without_native_module(tmp_path):
                     ignore=shutil.ignore_patterns("_core*.so", "__pycache__"))
     output = run_checks(tmp_path, ["--module-path", str(package.parent)], ["check_no_native.py"])
     assert "3 passed" in output
+
+
+SAMPLE = ROOT / "blend_samples" / "figure_and_bar.blend"
+
+
+def blender(tmp_path, *args, timeout=300, **env):
+    command = [BLENDER, "-b", *map(str, args)]
+    proc = subprocess.run(command, env=blender_env(tmp_path, **env), capture_output=True, text=True,
+                          timeout=timeout, cwd=str(tmp_path))
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-6000:]
+    return proc.stdout
+
+
+def read_png(path):
+    """(H, W, 4) uint8 pixels of a PNG, decoded with zlib only (no image library needed)."""
+    import struct
+    import zlib
+
+    data = pathlib.Path(path).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, chunks = 8, {}
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        chunks.setdefault(kind, []).append(data[pos + 8:pos + 8 + length])
+        pos += 12 + length
+    width, height, depth, color_type = struct.unpack(">IIBB", chunks[b"IHDR"][0][:10])
+    assert depth == 8 and color_type in (2, 6), (depth, color_type)
+    channels = 3 if color_type == 2 else 4
+    raw = zlib.decompress(b"".join(chunks[b"IDAT"]))
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - channels] if i >= channels else 0
+            b, c = previous[i], previous[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        previous = line
+    import numpy as np
+
+    image = np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(height, width, channels)
+    return image if channels == 4 else np.concatenate([image, np.full((height, width, 1), 255, np.uint8)], 2)
+
+
+def test_sample_runs_headless_and_matches_the_engine(tmp_path, addon_zip):
+    """The README's main job as a user with the add-on installed runs it, and `-f 1` renders the file."""
+    import numpy as np
+
+    import arap_gs
+
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "demo"
+    blender(tmp_path, SAMPLE, "--python-exit-code", "1", "--python", ROOT / "blend_samples" / "run_sample.py",
+            "--", "--out", out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["objects"]) == {"Figure", "Bar"}
+    for name, entry in summary["objects"].items():
+        recipe = arap_gs.load_recipe(out / f"{name}_recipe.json")
+        expected, _ = arap_gs.deform(arap_gs.load_ply(out / f"{name}.ply"), recipe)
+        edited = arap_gs.load_ply(out / f"{name}_edited.ply")
+        assert entry["deform"]["moved_gaussians"] > 1000
+        for field in ("means", "rotations", "log_scales", "f_rest", "f_dc", "opacity"):
+            np.testing.assert_allclose(getattr(edited, field), getattr(expected, field), atol=1e-6, err_msg=field)
+
+    before, after = read_png(out / "before.png"), read_png(out / "after.png")
+    assert before.shape == after.shape == (400, 640, 4)
+    changed = np.abs(before.astype(int) - after.astype(int)).max(axis=2) > 8
+    assert 0.005 < changed.mean() < 0.3  # the head and the bar's end moved, the rest did not
+
+    # `blender -b file.blend -f 1`: the render engine from the saved preferences renders the file as saved.
+    blender(tmp_path, SAMPLE, "-o", tmp_path / "frame_####", "-F", "PNG", "-f", "1")
+    frame = read_png(tmp_path / "frame_0001.png")
+    assert np.abs(frame.astype(int) - before.astype(int)).max() <= 1
+
+
+def test_committed_sample_is_what_the_script_makes(tmp_path):
+    import numpy as np
+
+    blender(tmp_path, "--factory-startup", "--python", ROOT / "blend_samples" / "make_samples.py", "--",
+            "--out", tmp_path)
+    dumps = []
+    for name, blend in (("committed", SAMPLE), ("made", tmp_path / "figure_and_bar.blend")):
+        target = tmp_path / f"{name}.npz"
+        blender(tmp_path, "--factory-startup", blend, "--python", CHECKS / "dump_splats.py", "--", target)
+        dumps.append(np.load(target))
+    committed, made = dumps
+    assert sorted(committed.files) == sorted(made.files) and len(committed.files) > 20
+    for key in committed.files:
+        np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
+    assert SAMPLE.stat().st_size < 3e6
