@@ -163,3 +163,36 @@ def test_committed_sample_is_what_the_script_makes(tmp_path):
     for key in committed.files:
         np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
     assert SAMPLE.stat().st_size < 3e6
+
+
+def saturated_fraction(image):
+    rgb = image[..., :3].astype(int)
+    return float(((rgb.max(axis=2) - rgb.min(axis=2)) > 80).mean())
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
+def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
+    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, F12."""
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "window"
+    command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
+               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / "window_session.py"),
+               "--", "--out", str(out)]
+    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=240,
+                          cwd=str(tmp_path))
+    results_file = out / "results.json"
+    assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
+    results = json.loads(results_file.read_text())
+    assert "error" not in results, results["error"]
+    assert results["steps"][-1] == "finish_f12"
+
+    shot = read_png(results["screenshot"])
+    assert shot.shape[:2] == (800, 1280)
+    assert shot[..., :3].std() > 20  # not a blank window
+    x, y, w, h = results["sidebar_region"]  # window coordinates, origin bottom-left
+    sidebar = shot[800 - (y + h):800 - y, x:x + w]
+    assert (sidebar[..., :3].max(axis=2) > 200).mean() > 0.01  # the panel's text is drawn
+    assert saturated_fraction(shot[:, :x]) > 0.02  # the splats, drawn by the renderer in the view
+
+    assert results["deform_moved"] > 0.1 and results["undo_max_difference"] == 0.0
+    assert saturated_fraction(read_png(results["f12"])) > 0.05

@@ -89,12 +89,13 @@ class ARAPGS_PT_handles(bpy.types.Panel):
             row = column.row(align=True)
             icon = "PINNED" if empty.arap_gs_handle.kind == "ANCHOR" else "EMPTY_ARROWS"
             active = context.active_object == empty
-            row.operator("arap_gs.select_handle", text=empty.name, icon=icon, depress=active).name = empty.name
+            label = empty.name[len(splat.name) + 1:] if empty.name.startswith(splat.name + ".") else empty.name
+            row.operator("arap_gs.select_handle", text=label, icon=icon, depress=active).name = empty.name
             row.prop(empty, "empty_display_size", text="r")
             row.operator("arap_gs.remove_handle", text="", icon="X").name = empty.name
         row = layout.row(align=True)
-        row.operator("arap_gs.handles_to_rest", icon="LOOP_BACK")
-        row.operator("arap_gs.set_handle_rest", icon="CHECKMARK")
+        row.operator("arap_gs.handles_to_rest", text="To Rest", icon="LOOP_BACK")
+        row.operator("arap_gs.set_handle_rest", text="Set Rest", icon="CHECKMARK")
 
 
 class ARAPGS_PT_edit(bpy.types.Panel):
@@ -121,8 +122,8 @@ class ARAPGS_PT_edit(bpy.types.Panel):
         column = layout.column(align=True)
         for name in ("nodes", "k", "k_interp", "iterations", "seed"):
             column.prop(s, name)
-        layout.prop(s, "weights")
-        layout.prop(s, "interpolation")
+        layout.prop(s, "weights", text="Weights")
+        layout.prop(s, "interpolation", text="Blend")
         layout.prop(s, "use_region")
         if s.use_region:
             layout.prop(s, "region_min")

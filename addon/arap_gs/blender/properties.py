@@ -119,6 +119,10 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
     live_interval: FloatProperty(name="Live Update Interval",
                                  description="Seconds between live re-solves while a handle moves",
                                  default=0.05, min=0.01, max=1.0, subtype="TIME", unit="TIME")
+    viewport_scale: FloatProperty(
+        name="Viewport Resolution",
+        description="Resolution of the Rendered viewport shading relative to the 3D view (lower is faster)",
+        default=0.5, min=0.1, max=1.0, subtype="FACTOR")
     settle_delay: FloatProperty(
         name="Release Delay",
         description="Seconds without handle movement after which the full update (all attributes) runs",
@@ -137,6 +141,7 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
         layout.prop(self, "handle_radius")
         layout.prop(self, "live_interval")
         layout.prop(self, "settle_delay")
+        layout.prop(self, "viewport_scale")
 
 
 def _wrap(text, width):

@@ -2,6 +2,9 @@
 render the visible splat objects with the native rasterizer (real 3DGS
 images with view-dependent SH colour, not the viewport approximation) from the
 scene camera, over the world colour (or transparent with Film > Transparent).
+The 3D view's Rendered shading draws the same renderer from the view (at the
+preferences' viewport resolution); the Gaussians are gathered again only
+when a splat's data change, a view change only re-rasterizes.
 
 Only splat objects are drawn; other objects are ignored. Pixels are written
 scene-linear, so with the Standard view transform the saved image equals the
@@ -9,6 +12,7 @@ scene-linear, so with the Standard view transform the saved image equals the
 """
 
 import bpy
+import numpy as np
 
 from .. import native
 from .adapter import render_view
@@ -29,6 +33,22 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
         result = self.begin_result(0, 0, width, height)
         result.layers[0].passes["Combined"].rect = pixels
         self.end_result(result)
+
+    # --- viewport (Rendered shading) ---
+
+    def view_update(self, context, depsgraph):
+        if getattr(self, "_splats", None) is None or any(
+                u.is_updated_geometry or u.is_updated_transform for u in depsgraph.updates):
+            try:
+                self._splats = render_view.scene_for_render(depsgraph)
+                self._error = None
+            except (ValueError, RuntimeError, ImportError) as exc:
+                self._splats, self._error = None, str(exc)
+
+    def view_draw(self, context, depsgraph):
+        from .viewport_draw import draw_splats
+
+        draw_splats(self, context, depsgraph, getattr(self, "_splats", None))
 
 
 def render_depsgraph(depsgraph, status=None):

@@ -85,3 +85,24 @@ def opencv_camera(cam, data_to_world=None, name=""):
     fx, fy, cx, cy = intrinsics(cam)
     R, t = world_to_camera(cam, data_to_world)
     return Camera(int(cam.width), int(cam.height), fx, fy, cx, cy, R, t, name)
+
+
+def viewport_intrinsics(window_matrix, width, height):
+    """(fx, fy, cx, cy) of a perspective OpenGL projection matrix (a 3D view's window_matrix).
+
+    x_ndc = P00 x/(-z) + P02 z/(-z) with the view looking along -z; in OpenCV
+    axes (x, -y, -z) that is u = W/2 (1 + P00 x_cv/z_cv - P02), v = H/2 (1 + P11 y_cv/z_cv + P12).
+    """
+    P = np.asarray(window_matrix, dtype=np.float64)
+    if abs(P[3, 3]) > 1e-9:
+        raise ValueError("the view is orthographic: the splat renderer draws perspective views only")
+    return (P[0, 0] * width / 2, P[1, 1] * height / 2, width / 2 * (1 - P[0, 2]), height / 2 * (1 + P[1, 2]))
+
+
+def viewport_camera(view_matrix, window_matrix, width, height):
+    """An arap_gs.Camera for a 3D view (view_matrix: world -> view, Blender camera axes)."""
+    from ..cameras import Camera
+
+    fx, fy, cx, cy = viewport_intrinsics(window_matrix, width, height)
+    world_to_cv = BLENDER_TO_OPENCV @ np.asarray(view_matrix, dtype=np.float64)
+    return Camera(int(width), int(height), fx, fy, cx, cy, world_to_cv[:3, :3], world_to_cv[:3, 3], "viewport")

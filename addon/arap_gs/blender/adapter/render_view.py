@@ -29,11 +29,15 @@ def blender_camera(scene, camera_object):
         pixel_aspect_x=render.pixel_aspect_x, pixel_aspect_y=render.pixel_aspect_y)
 
 
-def world_scene(obj, matrix_world=None):
-    """A splat object's current Gaussians in world space (arap_gs.Scene)."""
+def world_scene(obj, matrix_world=None, depsgraph=None):
+    """A splat object's current Gaussians in world space (arap_gs.Scene).
+
+    With a depsgraph the Gaussians come from its evaluated copy of the mesh.
+    """
     from ... import transform_scene
 
-    scene = so.scene_from_object(obj, rest=False, keep_layout=False)
+    mesh = depsgraph.id_eval_get(obj.data) if depsgraph is not None else None
+    scene = so.scene_from_object(obj, rest=False, keep_layout=False, mesh=mesh)
     matrix = np.array(obj.matrix_world if matrix_world is None else matrix_world, dtype=np.float64)
     if not np.allclose(matrix, np.eye(4), atol=IDENTITY_TOLERANCE):
         transform_scene(scene, matrix)
@@ -55,7 +59,7 @@ def scene_for_render(depsgraph):
     splats = visible_splats(depsgraph)
     if not splats:
         raise ValueError("nothing to render: the scene has no visible Gaussian splat objects")
-    return compose.concatenate_scenes([world_scene(obj, matrix) for obj, matrix in splats])
+    return compose.concatenate_scenes([world_scene(obj, matrix, depsgraph) for obj, matrix in splats])
 
 
 def world_background(scene):

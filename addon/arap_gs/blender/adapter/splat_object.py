@@ -132,14 +132,16 @@ def read_columns(mesh, record_, rest=False):
     return out
 
 
-def scene_from_object(obj, rest=False, keep_layout=True):
+def scene_from_object(obj, rest=False, keep_layout=True, mesh=None):
     """An arap_gs.Scene of the object's data (local frame), current or rest state.
 
     With ``keep_layout`` the scene carries the source file's layout, so that
-    saving an unedited object reproduces its file.
+    saving an unedited object reproduces its file. ``mesh`` reads another copy
+    of the object's mesh (the render thread reads the depsgraph's evaluated
+    copy, never the original that the interface may be changing).
     """
     record_ = record(obj)
-    mesh = obj.data
+    mesh = obj.data if mesh is None else mesh
     scene = cols.scene_from_columns(read_positions(mesh, rest), read_columns(mesh, record_, rest), record_)
     if keep_layout:
         scene.source_layout = lay.source_layout(record_)

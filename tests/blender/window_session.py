@@ -1,0 +1,149 @@
+"""A session in a real Blender window (run under Xvfb by tests/test_blender.py):
+
+    xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup --enable-event-simulate \
+        SAMPLE.blend --python tests/blender/window_session.py -- --out DIR [--module-path DIR]
+
+Opens the ARAP-GS sidebar tab on the sample (Ctrl+Wheel over the sidebar, as a user
+switches tabs), takes a screenshot, runs Deform and then Undo (Ctrl-Z) through the
+window's undo stack, renders with F12 (the threaded render job) and saves the result.
+Writes DIR/results.json; steps run from a timer because the window must be drawn first.
+"""
+
+import json
+import os
+import sys
+import time
+import traceback
+
+import bpy
+import numpy as np
+
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+OUT = ARGS[ARGS.index("--out") + 1]
+if "--module-path" in ARGS:
+    sys.path.insert(0, ARGS[ARGS.index("--module-path") + 1])
+RESULTS = {"steps": []}
+
+
+def view3d():
+    window = bpy.context.window_manager.windows[0]
+    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
+    regions = {r.type: r for r in area.regions}
+    return window, area, regions
+
+
+def positions(name):
+    mesh = bpy.data.objects[name].data
+    co = np.empty(3 * len(mesh.vertices), dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    return co
+
+
+def prepare_view():
+    import addon_utils
+
+    assert addon_utils.enable("arap_gs", default_set=True) is not None
+    window, area, regions = view3d()
+    space = area.spaces.active
+    space.show_region_ui = True
+    space.shading.type = "RENDERED"  # the splat engine draws the native renderer in the view
+    for name in ("Figure", "Bar"):
+        bpy.data.objects[name].arap_gs.display_quality = True
+    figure = bpy.data.objects["Figure"]
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj.name in ("Figure", "Bar"))
+    bpy.context.view_layer.objects.active = figure
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        bpy.ops.view3d.view_selected()
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(False)  # active but unselected: no selection outline over the splats
+
+
+def open_arap_tab():
+    """Ctrl+Wheel over the sidebar steps through its tabs: Item, Tool, View, ARAP-GS."""
+    window, area, regions = view3d()
+    ui = regions["UI"]
+    x, y = ui.x + ui.width // 2, ui.y + ui.height // 2
+    window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=x, y=y)
+    for _ in range(3):
+        window.event_simulate(type="WHEELDOWNMOUSE", value="PRESS", x=x, y=y, ctrl=True)
+
+
+def screenshot():
+    path = os.path.join(OUT, "sidebar.png")
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area):
+        bpy.ops.screen.screenshot(filepath=path)
+    RESULTS["screenshot"] = path
+    RESULTS["sidebar_region"] = [regions["UI"].x, regions["UI"].y, regions["UI"].width, regions["UI"].height]
+
+
+def deform_and_undo():
+    window, area, regions = view3d()
+    rest = positions("Figure")
+    drag = bpy.data.objects["Figure.drag"]
+    drag.location.z += 0.15
+    bpy.context.view_layer.objects.active = bpy.data.objects["Figure"]
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        bpy.ops.ed.undo_push(message="move handle")  # what the transform tool pushes
+        # undo=True: push an undo step as a click on the button does (script calls do not by default).
+        assert bpy.ops.arap_gs.deform("EXEC_DEFAULT", True) == {"FINISHED"}
+        deformed = positions("Figure")
+        bpy.ops.ed.undo()
+    undone = positions("Figure")
+    RESULTS["deform_moved"] = float(np.abs(deformed - rest).max())
+    RESULTS["undo_max_difference"] = float(np.abs(undone - rest).max())
+    RESULTS["undo_handle_z"] = float(bpy.data.objects["Figure.drag"].location.z)
+
+
+def start_f12():
+    window, area, regions = view3d()
+    bpy.context.scene.render.resolution_percentage = 50
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        RESULTS["f12_invoke"] = list(bpy.ops.render.render("INVOKE_DEFAULT"))
+
+
+def finish_f12():
+    if bpy.app.is_job_running("RENDER"):
+        return False
+    path = os.path.join(OUT, "f12.png")
+    bpy.data.images["Render Result"].save_render(filepath=path)
+    RESULTS["f12"] = path
+    return True
+
+
+STEPS = [(1.0, prepare_view), (1.0, open_arap_tab), (8.0, screenshot), (0.5, deform_and_undo),
+         (0.5, start_f12), (0.5, finish_f12)]
+
+
+def run_steps():
+    state = {"i": 0, "t": time.monotonic()}
+
+    def tick():
+        delay, step = STEPS[state["i"]]
+        if time.monotonic() - state["t"] < delay:
+            return 0.1
+        try:
+            done = step()
+        except Exception:  # recorded for the outer test, then the window closes
+            RESULTS["error"] = f"{step.__name__}: {traceback.format_exc()}"
+            return finish()
+        if done is False:
+            return 0.2
+        RESULTS["steps"].append(step.__name__)
+        state["i"] += 1
+        state["t"] = time.monotonic()
+        return finish() if state["i"] == len(STEPS) else 0.1
+
+    bpy.app.timers.register(tick, first_interval=0.5)
+
+
+def finish():
+    with open(os.path.join(OUT, "results.json"), "w") as f:
+        json.dump(RESULTS, f, indent=2)
+    bpy.ops.wm.quit_blender()
+    return None
+
+
+os.makedirs(OUT, exist_ok=True)
+run_steps()
