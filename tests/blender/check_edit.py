@@ -203,22 +203,19 @@ def test_live_mode_follows_the_handle_and_finishes_with_a_full_update(fresh, dat
     assert obj.name in live._pending
     t = live._pending[obj.name]["moved"]
     assert live.tick(now=t + 0.01) == {obj.name: "live"}
-    # The engine's own interactive sequence: precompute with the handles at rest, solve, solve moved.
+    # The engine's own sequence: a coarse Deformer (the live preferences) solves the moves.
     from arap_gs.blender import api
+    from arap_gs.blender.adapter import edit
     recipe = api.recipe(obj)
-    rest_recipe = json.loads(json.dumps(recipe))
-    for h in rest_recipe["handles"]:
-        h.pop("translate", None), h.pop("rotate", None), h.pop("scale", None)
     scene = addon.load_ply(source)
-    deformer = addon.Deformer(scene, rest_recipe)
-    deformer.solve()
-    deformer.solve(recipe["handles"])
-    expected = scene.copy()
-    deformer.apply(expected)
-    np.testing.assert_allclose(positions(obj), expected.means, atol=1e-6)
+    coarse = addon.Deformer(scene, edit.live_recipe(recipe, edit.LIVE_NODES, edit.LIVE_ITERATIONS))
+    coarse.solve(recipe["handles"])
+    expected_live = scene.copy()
+    coarse.apply(expected_live, positions_only=True)
+    np.testing.assert_allclose(positions(obj), expected_live.means, atol=1e-6)
     np.testing.assert_array_equal(column(obj, "rot_0"), rest_rot)  # live steps write positions only
-    assert live.tick(now=t + 10.0) == {obj.name: "full"}  # released: everything
-    assert_matches_scene(obj, expected, atol=1e-6)
+    assert live.tick(now=t + 10.0) == {obj.name: "full"}  # released: the edit solved as Deform does it
+    assert_matches_scene(obj, engine_result(addon, source, recipe))
     assert obj.name not in live._pending
 
 

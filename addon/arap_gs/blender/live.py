@@ -3,11 +3,12 @@
 A ``depsgraph_update_post`` handler only records which splat objects had a
 handle moved (it sees transform updates; it never solves). A timer then does
 the work on the main thread: every ``live_interval`` seconds it re-solves the
-node positions with the cached Deformer (the factorisation is reused while the
-handles' kind, centre and radius stay the same) and writes positions only; once
-no handle has moved for ``settle_delay`` seconds (the handle was released) it
-writes every deformed attribute (positions, rotations, scales, SH) and the
-display attributes.
+node positions with a cached coarse Deformer (the preferences' live nodes and
+iterations; the factorisation is reused while the handles' kind, centre and
+radius stay the same) and writes positions only; once no handle has moved for
+``settle_delay`` seconds (the handle was released) the edit is solved with its
+own parameters, as Deform does, and every deformed attribute (positions,
+rotations, scales, SH) and the display attributes are written.
 
 Timers never run in background mode: tests call :func:`record_updates` (or
 ``view_layer.update()``, which runs the handler) and :func:`tick` directly.

@@ -119,6 +119,12 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
     live_interval: FloatProperty(name="Live Update Interval",
                                  description="Seconds between live re-solves while a handle moves",
                                  default=0.05, min=0.01, max=1.0, subtype="TIME", unit="TIME")
+    live_nodes: IntProperty(
+        name="Live Nodes", description="At most this many nodes in the live preview while a handle moves "
+        "(the release solves with the edit's own node count)", default=4096, min=16, soft_max=65536)
+    live_iterations: IntProperty(
+        name="Live Iterations", description="ARAP iterations per live preview step (the release uses the edit's)",
+        default=4, min=1, max=100)
     viewport_scale: FloatProperty(
         name="Viewport Resolution",
         description="Resolution of the Rendered viewport shading relative to the 3D view (lower is faster)",
@@ -141,6 +147,9 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
         layout.prop(self, "handle_radius")
         layout.prop(self, "live_interval")
         layout.prop(self, "settle_delay")
+        row = layout.row()
+        row.prop(self, "live_nodes")
+        row.prop(self, "live_iterations")
         layout.prop(self, "viewport_scale")
 
 

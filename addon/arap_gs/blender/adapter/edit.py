@@ -81,41 +81,75 @@ def reset(obj):
 # --- live mode -------------------------------------------------------------------------------
 
 
-class LiveSolver:
-    """A Deformer kept between handle moves, valid for one edit token and parameter set."""
+def live_recipe(recipe, live_nodes, live_iterations):
+    """The recipe a live preview solves: at most ``live_nodes`` nodes and ``live_iterations`` iterations."""
+    coarse = dict(recipe)
+    coarse["nodes"] = min(int(recipe["nodes"]), int(live_nodes))
+    coarse["iterations"] = min(int(recipe["iterations"]), int(live_iterations))
+    return coarse
 
-    def __init__(self, obj, recipe):
+
+class LiveSolver:
+    """The live Deformer kept between handle moves, valid for one edit token and parameter set.
+
+    While a handle moves, a coarse Deformer (the live preferences' nodes and
+    iterations) re-solves the node positions, keeping its factorisation while
+    the handles' kinds, centres and radii stay the same. On release the edit is
+    solved afresh with its own parameters from the same rest scene: an engine
+    solve continues from the previous one (warm start), and after a drag that
+    history would make the result differ from Deform's; a fresh solve gives
+    exactly what Deform gives.
+    """
+
+    def __init__(self, obj, recipe, live_nodes, live_iterations):
         from ... import Deformer
 
-        self.token = so.settings(obj).edit_token
-        self.parameters = (edit_parameters(obj), region(obj))
+        self.parameters = (edit_parameters(obj), region(obj), live_nodes, live_iterations)
         self.rest = rest_scene(obj)
-        self.token = so.settings(obj).edit_token  # rest_scene may have made a new one
-        self.deformer = Deformer(self.rest, recipe)
+        self.token = so.settings(obj).edit_token  # after rest_scene, which may make a new one
+        self.recipe = recipe
+        self.live = Deformer(self.rest, live_recipe(recipe, live_nodes, live_iterations))
         self.out = self.rest.copy()
-        self.last_handles = None
 
-    def matches(self, obj):
-        return self.token == so.settings(obj).edit_token and self.parameters == (edit_parameters(obj), region(obj))
+    def matches(self, obj, live_nodes, live_iterations):
+        return (self.token == so.settings(obj).edit_token
+                and self.parameters == (edit_parameters(obj), region(obj), live_nodes, live_iterations))
 
     def step(self, obj, handles, full):
-        """Solves for ``handles`` and writes positions (or, when ``full``, every deformed attribute)."""
-        if handles != self.last_handles:
-            self.deformer.solve(handles)
-            self.last_handles = handles
-        self.deformer.apply(self.out, positions_only=not full)
+        """Solves for ``handles``; writes positions (coarse solve) or, when ``full``, every attribute."""
+        from ... import Deformer
+
+        if full:
+            recipe = dict(self.recipe, handles=handles)
+            solver = Deformer(self.rest, recipe)
+        else:
+            solver = self.live
+        solver.solve(handles)
+        solver.apply(self.out, positions_only=not full)
         so.write_deformed_scene(obj, self.out, positions_only=not full)
+        return solver
 
 
 _LIVE = {}
+LIVE_NODES, LIVE_ITERATIONS = 4096, 4
+
+
+def _live_settings():
+    from ..properties import preferences
+
+    prefs = preferences()
+    if prefs is None:
+        return LIVE_NODES, LIVE_ITERATIONS
+    return prefs.live_nodes, prefs.live_iterations
 
 
 def live_solver(obj):
-    """The cached live solver of ``obj``, rebuilt when the rest state or the parameters changed."""
+    """The cached live solvers of ``obj``, rebuilt when the rest state or the parameters changed."""
+    live_nodes, live_iterations = _live_settings()
     solver = _LIVE.get(obj.name)
     recipe, _ = recipe_of(obj)
-    if solver is None or not solver.matches(obj):
-        solver = LiveSolver(obj, recipe)
+    if solver is None or not solver.matches(obj, live_nodes, live_iterations):
+        solver = LiveSolver(obj, recipe, live_nodes, live_iterations)
         _LIVE[obj.name] = solver
     return solver, recipe["handles"]
 
@@ -124,9 +158,9 @@ def live_step(obj, full=False):
     """One live update of ``obj`` from its handles' current poses. Returns seconds taken."""
     t0 = time.perf_counter()
     solver, handles = live_solver(obj)
-    solver.step(obj, handles, full)
+    deformer = solver.step(obj, handles, full)
     if full:
-        so.settings(obj).last_report = json.dumps(summarise(solver.deformer.report(), time.perf_counter() - t0, []))
+        so.settings(obj).last_report = json.dumps(summarise(deformer.report(), time.perf_counter() - t0, []))
     return time.perf_counter() - t0
 
 

@@ -1,0 +1,104 @@
+"""Benchmark: live mode in Blender, one handle moving over a splat.
+
+    blender -b --factory-startup --python bench/blender_live.py -- \
+        [--counts 100000 1000000] [--steps 8] [--out bench/results/blender_live.json]
+
+For each size, a synthetic splat (Gaussians on a bumpy sheet, SH degree 3) gets an
+anchor and a drag handle; then the drag handle moves ``steps`` times and each step
+is what live mode does while the handle moves: the handler records the move, the
+timer step re-solves with the cached Deformer (the factorisation is reused) and
+writes positions, and the depsgraph re-evaluates the display. Reported: medians of
+the live step and of the display update, the first step (precompute), the full
+update on release, and the peer measured in the same run: a one-shot Deform
+(precompute + solve + every attribute), as ratio peer / live step.
+"""
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import time
+
+import addon_utils
+import bpy
+import numpy as np
+
+
+def parse():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    p = argparse.ArgumentParser(prog="blender_live.py")
+    p.add_argument("--counts", type=int, nargs="+", default=[100_000, 1_000_000])
+    p.add_argument("--steps", type=int, default=8)
+    p.add_argument("--out", default=None)
+    return p.parse_args(argv)
+
+
+def sheet(arap_gs, n, seed=0):
+    rng = np.random.default_rng(seed)
+    xy = rng.uniform(-1, 1, size=(n, 2))
+    z = 0.1 * np.sin(3 * xy[:, 0]) * np.cos(2 * xy[:, 1])
+    return arap_gs.scene_from_arrays(
+        means=np.column_stack([xy, z]).astype(np.float32), f_dc=rng.normal(size=(n, 3)).astype(np.float32),
+        opacity=np.full(n, 2.0, np.float32), log_scales=np.full((n, 3), np.log(2.0 / np.sqrt(n)), np.float32),
+        rotations=rng.normal(size=(n, 4)).astype(np.float32), f_rest=(0.05 * rng.normal(size=(n, 45))).astype(np.float32))
+
+
+def measure(api, live, arap_gs, n, steps):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    obj = api.new_splat_object(sheet(arap_gs, n), "Sheet")
+    api.add_handle(obj, "ANCHOR", location=(-0.8, 0.0, 0.0), radius=0.3)
+    drag = api.add_handle(obj, "DRAG", location=(0.8, 0.0, 0.0), radius=0.3)
+    obj.arap_gs.live = True
+    bpy.context.evaluated_depsgraph_get().update()
+    t0 = time.perf_counter()
+    live.tick()  # switching Live on: precompute + first full solve
+    first = time.perf_counter() - t0
+    step_s, display_s = [], []
+    for i in range(steps):
+        drag.location.z += 0.02
+        bpy.context.view_layer.update()  # runs the depsgraph handler: records the move
+        now = live._pending[obj.name]["moved"] + 0.1  # the timer's next tick, as the clock would give it
+        t0 = time.perf_counter()
+        assert live.tick(now=now) == {obj.name: "live"}
+        step_s.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        bpy.context.evaluated_depsgraph_get().update()
+        display_s.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    assert live.tick(now=now + 10.0) == {obj.name: "full"}
+    release = time.perf_counter() - t0
+    obj.arap_gs.live = False
+    t0 = time.perf_counter()
+    api.deform(obj)
+    one_shot = time.perf_counter() - t0
+    return {"gaussians": n, "nodes": obj.arap_gs.nodes, "steps": steps,
+            "live_step_median_s": statistics.median(step_s), "display_update_median_s": statistics.median(display_s),
+            "first_step_with_precompute_s": first, "release_full_update_s": release,
+            "peer_one_shot_deform_s": one_shot,
+            "peer_over_live_step": one_shot / statistics.median(step_s),
+            "live_steps_s": step_s, "display_updates_s": display_s}
+
+
+def main():
+    args = parse()
+    if addon_utils.enable("arap_gs", default_set=True) is None:
+        sys.exit("blender_live.py: the arap_gs add-on is not installed (or run with PYTHONPATH=addon)")
+    import arap_gs
+    from arap_gs.blender import api, live
+
+    load = os.getloadavg()[0]
+    rows = [measure(api, live, arap_gs, n, args.steps) for n in args.counts]
+    result = {"benchmark": "blender_live", "blender": bpy.app.version_string, "cpu_count": os.cpu_count(),
+              "load_average_1min": [load, os.getloadavg()[0]],
+              "peer": "one-shot Deform of the same edit (precompute + solve + all attributes)", "sizes": rows}
+    text = json.dumps(result, indent=2)
+    print(text)
+    if args.out:
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        with open(args.out + ".tmp", "w") as f:
+            f.write(text + "\n")
+        os.replace(args.out + ".tmp", args.out)
+
+
+main()
