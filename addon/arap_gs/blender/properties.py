@@ -85,6 +85,9 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
                                     size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ", update=_edit_changed)
     region_max: FloatVectorProperty(name="Region Max", description="Box corner, in the splat's local frame",
                                     size=3, default=(1.0, 1.0, 1.0), subtype="XYZ", update=_edit_changed)
+    rest_mesh: PointerProperty(
+        name="Rest State", description="Mesh holding the Gaussians as imported, while an edit exists",
+        type=bpy.types.Mesh)
     live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation)",
                        default=False, update=_live_changed)
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")

@@ -8,8 +8,13 @@ Arrays move with ``foreach_set`` / ``foreach_get`` only (no per-point loops).
 Attributes of a splat mesh:
     <ply name>                 one per PLY property except x, y, z (see bridge.layout)
     arapgs_color ...           display attributes (bridge.display)
-    arapgs_rest_position       (N, 3) rest positions, present while an edit exists
-    arapgs_rest_<ply name>     rest copies of the columns a deformation changes
+
+While an edit exists, the rest state lives in a second mesh datablock (the
+object's ``arap_gs.rest_mesh``: its vertices are the rest positions, its
+attributes the rest values of the columns a deformation changes). No object
+uses that mesh, so the depsgraph never copies or evaluates it: live updates
+pay only for the displayed mesh. It is saved with the .blend and restored by
+undo like any datablock.
 """
 
 import numpy as np
@@ -19,8 +24,7 @@ from ...bridge import display as disp
 from ...bridge import layout as lay
 from .. import compat
 
-REST_PREFIX = "arapgs_rest_"
-REST_POSITION = "arapgs_rest_position"
+REST_MESH_SUFFIX = ".arapgs_rest"
 # Reserved attribute names: a PLY property may not use them.
 RESERVED_PREFIX = "arapgs_"
 _VALUE_KEY = {"FLOAT": "value", "INT": "value", "INT8": "value", "FLOAT_VECTOR": "vector",
@@ -74,14 +78,11 @@ def read_float_column(mesh, name, n):
     return read_attribute(mesh, name, np.empty(n, dtype=np.float32))
 
 
-def read_positions(mesh, rest=False):
-    """(N, 3) float32 vertex positions, or the rest positions when an edit exists and ``rest``."""
+def read_positions(mesh):
+    """(N, 3) float32 vertex positions."""
     n = len(mesh.vertices)
     flat = np.empty(3 * n, dtype=np.float32)
-    if rest and mesh.attributes.get(REST_POSITION) is not None:
-        read_attribute(mesh, REST_POSITION, flat)
-    else:
-        compat.get_vertex_positions(mesh, flat)
+    compat.get_vertex_positions(mesh, flat)
     return flat.reshape(n, 3)
 
 
@@ -117,17 +118,20 @@ def write_display_attributes(mesh, f_dc, opacity, log_scales, rotations):
         write_attribute(mesh, name, data_type, derived[name])
 
 
-def read_columns(mesh, record_, rest=False):
-    """``{ply name: (N,) array in the PLY dtype}`` of every property but x, y, z."""
+def read_columns(mesh, record_, rest_mesh=None):
+    """``{ply name: (N,) array in the PLY dtype}`` of every property but x, y, z.
+
+    Columns that ``rest_mesh`` holds are read from it instead.
+    """
     n = len(mesh.vertices)
     out = {}
     for name, ply_type in record_["properties"]:
         if name in cols.POSITION_NAMES:
             continue
-        source = name
-        if rest and mesh.attributes.get(REST_PREFIX + name) is not None:
-            source = REST_PREFIX + name
-        buffer = read_attribute(mesh, source, lay.storage_buffer(n, ply_type))
+        source = mesh
+        if rest_mesh is not None and rest_mesh.attributes.get(name) is not None:
+            source = rest_mesh
+        buffer = read_attribute(source, name, lay.storage_buffer(n, ply_type))
         out[name] = lay.from_storage(buffer, ply_type)
     return out
 
@@ -142,7 +146,9 @@ def scene_from_object(obj, rest=False, keep_layout=True, mesh=None):
     """
     record_ = record(obj)
     mesh = obj.data if mesh is None else mesh
-    scene = cols.scene_from_columns(read_positions(mesh, rest), read_columns(mesh, record_, rest), record_)
+    rest_mesh = rest_mesh_of(obj) if rest else None
+    positions = read_positions(rest_mesh if rest_mesh is not None else mesh)
+    scene = cols.scene_from_columns(positions, read_columns(mesh, record_, rest_mesh), record_)
     if keep_layout:
         scene.source_layout = lay.source_layout(record_)
     return scene
@@ -176,34 +182,49 @@ def write_deformed_scene(obj, scene, positions_only=False):
 # --- rest copies -----------------------------------------------------------------------------
 
 
+def rest_mesh_of(obj):
+    """The object's rest-state mesh, or None when it is not edited (or the rest does not fit)."""
+    rest = settings(obj).rest_mesh
+    if rest is None or len(rest.vertices) != len(obj.data.vertices):
+        return None
+    return rest
+
+
 def has_rest_copies(obj):
-    return obj.data.attributes.get(REST_POSITION) is not None
+    return rest_mesh_of(obj) is not None
 
 
 def ensure_rest_copies(obj):
-    """Copies positions and the deformable columns aside once, before the first edit."""
-    mesh = obj.data
+    """Copies positions and the deformable columns into a rest mesh once, before the first edit."""
+    import bpy
+
     if has_rest_copies(obj):
         return
-    record_ = record(obj)
+    mesh = obj.data
     n = len(mesh.vertices)
-    write_attribute(mesh, REST_POSITION, "FLOAT_VECTOR", read_positions(mesh))
-    for name in deformed_columns(record_):
-        write_attribute(mesh, REST_PREFIX + name, "FLOAT", read_float_column(mesh, name, n))
+    rest = bpy.data.meshes.new(mesh.name + REST_MESH_SUFFIX)
+    rest.vertices.add(n)
+    compat.set_vertex_positions(rest, read_positions(mesh))
+    for name in deformed_columns(record(obj)):
+        write_attribute(rest, name, "FLOAT", read_float_column(mesh, name, n))
+    settings(obj).rest_mesh = rest
 
 
 def restore_rest(obj):
-    """Puts the rest state back into the current attributes and drops the rest copies."""
-    mesh = obj.data
-    if not has_rest_copies(obj):
+    """Puts the rest state back into the current attributes and drops the rest mesh."""
+    import bpy
+
+    rest = rest_mesh_of(obj)
+    if rest is None:
         return False
+    mesh = obj.data
     n = len(mesh.vertices)
-    record_ = record(obj)
-    compat.set_vertex_positions(mesh, read_positions(mesh, rest=True))
-    for name in deformed_columns(record_):
-        write_attribute(mesh, name, "FLOAT", read_float_column(mesh, REST_PREFIX + name, n))
-    for name in [REST_POSITION] + [REST_PREFIX + c for c in deformed_columns(record_)]:
-        mesh.attributes.remove(mesh.attributes[name])
+    compat.set_vertex_positions(mesh, read_positions(rest))
+    for name in deformed_columns(record(obj)):
+        write_attribute(mesh, name, "FLOAT", read_float_column(rest, name, n))
+    settings(obj).rest_mesh = None
+    if rest.users == 0:  # another object (a duplicate) may still use the same rest
+        bpy.data.meshes.remove(rest)
     refresh_display(obj)
     mesh.update()
     return True
