@@ -12,7 +12,8 @@ Gaussian, the layout trained 3DGS files have) and times, in the same Blender:
   peer   Blender's own PLY importer (import_mesh.ply) on the same file: it keeps
          positions (and normals/colours) only, so it does less work than ours.
 
-Reports medians (seconds) and the ratio peer / ours as JSON.
+Reports medians (seconds; wall clock and this process's CPU time, which other work on
+shared cores disturbs less) and the ratios peer / ours as JSON.
 """
 
 import argparse
@@ -59,9 +60,11 @@ def clear():
 
 def time_ours(path):
     clear()
+    c0 = time.process_time()
     t0 = time.perf_counter()
     assert bpy.ops.arap_gs.import_ply(filepath=path, quality=False) == {"FINISHED"}
     t1 = time.perf_counter()
+    cpu = time.process_time() - c0
     bpy.context.evaluated_depsgraph_get().update()
     t2 = time.perf_counter()
     obj = bpy.context.active_object
@@ -69,14 +72,16 @@ def time_ours(path):
     t3 = time.perf_counter()
     bpy.context.evaluated_depsgraph_get().update()
     t4 = time.perf_counter()
-    return {"import_s": t1 - t0, "import_and_points_display_s": t2 - t0, "quality_display_s": t4 - t3}
+    return {"import_s": t1 - t0, "import_cpu_s": cpu, "import_and_points_display_s": t2 - t0,
+            "quality_display_s": t4 - t3}
 
 
 def time_peer(path):
     clear()
+    c0 = time.process_time()
     t0 = time.perf_counter()
     assert bpy.ops.import_mesh.ply(filepath=path) == {"FINISHED"}
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main():
@@ -90,7 +95,9 @@ def main():
     path = os.path.join(folder, f"synthetic_{args.count}.ply")
     arap_gs.save_ply(synthetic_scene(arap_gs, args.count), path)
     ours = [time_ours(path) for _ in range(args.runs)]
-    peer = [time_peer(path) for _ in range(args.peer_runs)]
+    peer_times = [time_peer(path) for _ in range(args.peer_runs)]
+    peer = [wall for wall, _ in peer_times]
+    peer_cpu = [cpu for _, cpu in peer_times]
     median = {k: statistics.median(r[k] for r in ours) for k in ours[0]}
     result = {
         "benchmark": "blender_import",
@@ -104,7 +111,9 @@ def main():
         "peer": "Blender built-in PLY importer (import_mesh.ply), positions/normals only",
         "peer_median_s": statistics.median(peer),
         "peer_runs": peer,
+        "peer_cpu_median_s": statistics.median(peer_cpu),
         "peer_over_ours": statistics.median(peer) / median["import_s"],
+        "peer_over_ours_cpu": statistics.median(peer_cpu) / median["import_cpu_s"],
         "target_import_s": 5.0,
         "cpu_count": os.cpu_count(),
         "load_average_1min": [load_before, os.getloadavg()[0]],  # other work on the machine skews timings
