@@ -24,3 +24,22 @@ set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+
+# The refinement stage (libtorch) is a separate module, arap_gs._refine, so that
+# the deformation path builds and imports without libtorch.
+if(ARAPGS_WITH_TORCH)
+  find_package(Torch CONFIG QUIET)
+  if(Torch_FOUND)
+    arapgs_area(refine)
+    target_link_libraries(arapgs_refine PUBLIC arapgs_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+    file(GLOB _refine_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/refine/bindings/*.cpp)
+    pybind11_add_module(_refine MODULE ${_refine_binding_sources})
+    target_link_libraries(_refine PRIVATE arapgs_refine arapgs_core)
+    set_target_properties(_refine PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+  else()
+    message(WARNING "libtorch not found (Debian: libtorch-dev): arap_gs._refine (appearance refinement) is not built")
+  endif()
+endif()

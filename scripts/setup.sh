@@ -35,6 +35,48 @@ arapgs_build() {
   cmake --build "$build" -j"$(nproc)" >&2
 }
 
+# Pretrained image priors and the JavaScript reference that checks them, from the
+# npm registry, into a cache outside git (ARAPGS_MODEL_CACHE, default .cache/models).
+# Pinned versions; npm verifies each tarball's integrity. Nothing is downloaded at
+# run time: a missing model is an error that points here. ARAPGS_FETCH_MODELS=0 skips.
+ARAPGS_ESRGAN_VERSION=1.0.0
+ARAPGS_TFJS_VERSION=4.11.0  # the version the @upscalerjs models declare as peer dependency
+
+arapgs_fetch_esrgan() {
+  local cache="$1" size="$2" dir="$1/esrgan-$2" tmp
+  [ -f "$dir/models/x2/model.json" ] && return 0
+  tmp="$(mktemp -d "$cache/.fetch.XXXXXX")"
+  if (cd "$tmp" && npm pack --silent "@upscalerjs/esrgan-$size@$ARAPGS_ESRGAN_VERSION" >/dev/null &&
+      mkdir pkg && tar xzf ./*.tgz -C pkg --strip-components=1); then
+    rm -rf "$dir" && mv "$tmp/pkg" "$dir"
+  else
+    echo "setup: warning: could not fetch @upscalerjs/esrgan-$size from npm (offline?)" >&2
+  fi
+  rm -rf "$tmp"
+}
+
+arapgs_fetch_tfjs() {
+  local dir="$1/tfjs"
+  [ -f "$dir/node_modules/@tensorflow/tfjs/package.json" ] && return 0
+  mkdir -p "$dir"
+  (cd "$dir" && npm install --silent --no-audit --no-fund --ignore-scripts --no-save \
+      "@tensorflow/tfjs@$ARAPGS_TFJS_VERSION" >&2) ||
+    echo "setup: warning: could not install @tensorflow/tfjs into $dir (offline?)" >&2
+}
+
+arapgs_fetch_models() {
+  local cache="${ARAPGS_MODEL_CACHE:-$ARAPGS_ROOT/.cache/models}" size
+  [ "${ARAPGS_FETCH_MODELS:-1}" = 0 ] && return 0
+  if ! command -v npm >/dev/null; then
+    echo "setup: warning: npm not found; the esrgan prior needs $cache (see docs/refinement.md)" >&2
+    return 0
+  fi
+  mkdir -p "$cache"
+  for size in slim medium thick; do arapgs_fetch_esrgan "$cache" "$size"; done
+  arapgs_fetch_tfjs "$cache"
+}
+
 arapgs_install_packages
 arapgs_build
+arapgs_fetch_models
 export PYTHONPATH="$ARAPGS_ROOT/addon${PYTHONPATH:+:$PYTHONPATH}"

@@ -38,6 +38,29 @@ def core():
     return _core
 
 
+_refine = None
+
+
+def refine_core():
+    """The compiled refinement module ``arap_gs._refine`` (libtorch), loaded on first use.
+
+    It is a separate module so that the deformation path never loads libtorch;
+    raises ImportError explaining how to build it when it is missing.
+    """
+    global _refine
+    if _refine is None:
+        try:
+            from . import _refine as module
+        except ImportError as exc:
+            raise ImportError(
+                f"The ARAP-GS refinement module (arap_gs._refine) could not be loaded: {exc}. "
+                "It is built with libtorch (Debian: libtorch-dev) when CMake's ARAPGS_WITH_TORCH is ON "
+                "(run 'bash scripts/setup.sh')."
+            ) from exc
+        _refine = module
+    return _refine
+
+
 if _core is not None:
     SolverError = _core.SolverError
     Cancelled = _core.Cancelled

@@ -1,0 +1,77 @@
+// Image priors: construction from a spec, enhancement, and the raw ESRGAN
+// pipeline the TensorFlow.js cross-check compares against.
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+#include "core/errors.hpp"
+#include "refine/bindings/bind_refine.hpp"
+#include "refine/esrgan_prior.hpp"
+#include "refine/make_prior.hpp"
+
+namespace arapgs::py_bind {
+
+Image image_from_array(const py::array& in, const char* what) {
+  auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(in);
+  if (!a || a.ndim() != 3 || a.shape(0) < 1 || a.shape(1) < 1 || a.shape(2) < 1)
+    throw InputError(std::string(what) + ": expected an (H, W, C) float image");
+  Image img(int(a.shape(1)), int(a.shape(0)), int(a.shape(2)));
+  std::memcpy(img.data.data(), a.data(), sizeof(float) * img.data.size());
+  return img;
+}
+
+py::array_t<float> array_from_image(const Image& img) {
+  py::array_t<float> a({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(img.channels)});
+  std::memcpy(a.mutable_data(), img.data.data(), sizeof(float) * img.data.size());
+  return a;
+}
+
+namespace {
+
+std::vector<py::array_t<float>> enhance(const ImagePrior& prior, const std::vector<py::array>& arrays) {
+  std::vector<Image> images;
+  for (const auto& a : arrays) {
+    images.push_back(image_from_array(a, "images"));
+    if (images.back().channels != 3) throw InputError("images: expected RGB (H, W, 3) images");
+  }
+  std::vector<Image> out;
+  {
+    py::gil_scoped_release release;
+    out = prior.enhance(images);
+  }
+  std::vector<py::array_t<float>> result;
+  for (const auto& img : out) result.push_back(array_from_image(img));
+  return result;
+}
+
+}  // namespace
+
+void bind_priors(py::module_& m) {
+  py::class_<ImagePrior, std::shared_ptr<ImagePrior>>(m, "Prior", "An image prior chosen by spec (see make_prior.hpp).")
+      .def(py::init([](const std::string& spec, const std::string& model_cache, int command_scale) {
+             return std::shared_ptr<ImagePrior>(make_prior(spec, PriorOptions{model_cache, command_scale}));
+           }),
+           py::arg("spec"), py::arg("model_cache") = "", py::arg("command_scale") = 1)
+      .def_property_readonly("description", &ImagePrior::describe)
+      .def_property_readonly("scale", &ImagePrior::scale, "output size / input size")
+      .def("enhance", &enhance, py::arg("images"),
+           "list of (h, w, 3) float32 RGB in [0, 1] -> list of (scale*h, scale*w, 3) in [0, 1]");
+
+  m.def(
+      "esrgan_upscale_255",
+      [](const std::string& model_json, const py::array& pixels, bool raw, float value_top) {
+        Image in = image_from_array(pixels, "pixels");
+        Image out;
+        {
+          py::gil_scoped_release release;
+          EsrganPrior prior(model_json, value_top, "esrgan");
+          out = prior.upscale_255(in, raw);
+        }
+        return array_from_image(out);
+      },
+      py::arg("model_json"), py::arg("pixels"), py::arg("raw") = false, py::arg("value_top") = 0.f,
+      "UpscalerJS's pipeline on (h, w, 3) pixels in 0..255 -> (2h, 2w, 3); raw: the prediction in the "
+      "model's own range (value_top 0 infers it: 1 for rrdn models, 255 for rdn)");
+}
+
+}  // namespace arapgs::py_bind

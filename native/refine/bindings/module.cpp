@@ -1,0 +1,11 @@
+// The compiled module arap_gs._refine (libtorch): image priors and the
+// appearance refinement. Separate from arap_gs._core so that the deformation
+// path never loads libtorch.
+#include <pybind11/pybind11.h>
+
+#include "refine/bindings/bind_refine.hpp"
+
+PYBIND11_MODULE(_refine, m) {
+  m.doc() = "ARAP-GS appearance refinement (libtorch); see arap_gs.refine for the documented API";
+  arapgs::py_bind::bind_priors(m);
+}
