@@ -15,4 +15,5 @@ PYBIND11_MODULE(_core, m) {
   arapgs::py_bind::bind_camera(m);
   arapgs::py_bind::bind_spatial(m);
   arapgs::py_bind::bind_deform(m);
+  arapgs::py_bind::bind_render(m);
 }
