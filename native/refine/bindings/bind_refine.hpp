@@ -11,6 +11,7 @@ namespace arapgs::py_bind {
 namespace py = pybind11;
 
 void bind_priors(py::module_& m);
+void bind_refinement(py::module_& m);
 
 // (h, w, c) float32 array -> Image copy; throws InputError naming `what` for another shape.
 Image image_from_array(const py::array& a, const char* what);

@@ -1,0 +1,36 @@
+// Checking the refinement's inputs, and what follows from them directly: which
+// Gaussians moved, and the scene extent that scales the position learning rate.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "camera/camera.hpp"
+#include "core/gaussian_scene.hpp"
+#include "core/image.hpp"
+
+namespace arapgs {
+
+// Throws InputError naming the argument when the scenes are not row-aligned (same count and SH
+// degree), there is no camera, a camera cannot be rendered from, or `images` (when not empty) is
+// not one (height x width x 3) image per camera with finite values.
+void check_refine_inputs(const GaussianScene& deformed, const GaussianScene& original,
+                         const std::vector<Camera>& cameras, const std::vector<Image>& images);
+
+// 1e-3 x the diagonal of the bounding box of `original`'s centres.
+double default_move_threshold(const GaussianScene& original);
+
+// Rows whose centre moved by more than `threshold`: |deformed.means[i] - original.means[i]| > threshold.
+std::vector<int64_t> moved_rows(const GaussianScene& original, const GaussianScene& deformed, double threshold);
+
+// The complement of `rows` (sorted) in 0..count-1.
+std::vector<int64_t> other_rows(const std::vector<int64_t>& rows, int64_t count);
+
+// 3DGS's scene extent: 1.1 x the largest distance of a camera centre from the cameras' mean centre.
+// With one camera (or coincident ones) that is 0; then `fallback` is returned.
+double camera_extent(const std::vector<Camera>& cameras, double fallback);
+
+// Diagonal of the bounding box of the given rows' centres.
+double rows_diagonal(const GaussianScene& scene, const std::vector<int64_t>& rows);
+
+}  // namespace arapgs
