@@ -18,10 +18,29 @@ arapgs_area(deform)
 target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
 arapgs_area(render)
 target_link_libraries(arapgs_render PUBLIC arapgs_core)
+arapgs_area(camera)
+target_link_libraries(arapgs_camera PUBLIC arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(metrics)
+target_link_libraries(arapgs_metrics PUBLIC arapgs_camera arapgs_core)
+# Image I/O is optional: OpenImageIO's CMake config is broken on Debian 12
+# without OpenCV headers, so it is found through its pkg-config file.
+if(ARAPGS_WITH_IMAGES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  arapgs_area(image)
+  target_link_libraries(arapgs_image PUBLIC arapgs_core PRIVATE PkgConfig::OpenImageIO)
+endif()
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_io arapgs_spatial arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_metrics arapgs_camera arapgs_io arapgs_spatial
+                      arapgs_core)
+if(ARAPGS_WITH_IMAGES)
+  target_link_libraries(_core PRIVATE arapgs_image)
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=1)
+else()
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=0)
+endif()
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
