@@ -201,5 +201,5 @@ def test_bad_prior_specs(spec, message):
 
 
 def test_bad_command_scale():
-    with pytest.raises(ValueError, match="command_scale"):
+    with pytest.raises(ValueError, match="prior_scale"):
         load_prior("none", command_scale=0)

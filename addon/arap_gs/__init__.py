@@ -62,6 +62,11 @@ _EXPORTS = {
     "ssim": "metrics",
     "ssim_backward": "metrics",
     "dai": "metrics",
+    "refine": "refine",
+    "load_prior": "refine",
+    "model_cache_dir": "refine",
+    "orbit_around_edit": "refine",
+    "moved_mask": "refine",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",
@@ -78,9 +83,12 @@ def __getattr__(name):
     import importlib
 
     module = importlib.import_module(f".{module_name}", __name__)
-    value = getattr(module, name)
-    globals()[name] = value
-    return value
+    # Importing a submodule binds it as a package attribute, which would shadow a function of the
+    # same name (arap_gs.render, arap_gs.refine): bind every name the submodule exports instead.
+    for export, home in _EXPORTS.items():
+        if home == module_name:
+            globals()[export] = getattr(module, export)
+    return globals()[name]
 
 
 def __dir__():

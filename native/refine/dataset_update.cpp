@@ -14,14 +14,19 @@ std::vector<int> ViewCycle::next(int n) {
   std::vector<int> out;
   if (views_.empty()) return out;
   n = std::min<int>(n, int(views_.size()));
+  auto taken = [&out](int v) { return std::find(out.begin(), out.end(), v) != out.end(); };
   while (int(out.size()) < n) {
     if (position_ == order_.size()) {
       order_ = views_;
       std::shuffle(order_.begin(), order_.end(), rng_);
       position_ = 0;
     }
-    const int v = order_[position_++];
-    if (std::find(out.begin(), out.end(), v) == out.end()) out.push_back(v);
+    // A new pass may start with a view this draw already has: take the pass's next free view
+    // instead and leave that one for later in the pass, so no view loses its turn.
+    size_t pick = position_;
+    while (taken(order_[pick])) ++pick;
+    std::swap(order_[position_], order_[pick]);
+    out.push_back(order_[position_++]);
   }
   return out;
 }

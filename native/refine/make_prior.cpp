@@ -5,6 +5,9 @@
 
 #include "core/errors.hpp"
 #include "refine/esrgan_prior.hpp"
+#if ARAPGS_WITH_IMAGES
+#include "refine/command_prior.hpp"
+#endif
 #include "refine/torchscript_prior.hpp"
 
 namespace arapgs {
@@ -44,6 +47,13 @@ std::unique_ptr<ImagePrior> make_prior(const std::string& spec, const PriorOptio
     if (arg.empty()) throw InputError("prior 'torchscript:PATH': the path is missing");
     if (!is_file(arg)) throw InputError("prior torchscript:" + arg + ": no such file");
     return std::make_unique<TorchScriptPrior>(arg);
+  }
+  if (kind == "command") {
+#if ARAPGS_WITH_IMAGES
+    return std::make_unique<CommandPrior>(arg, options.command_scale);
+#else
+    throw InputError("prior 'command:...': this build has no image I/O (CMake option ARAPGS_WITH_IMAGES is OFF)");
+#endif
   }
   throw InputError("prior '" + spec + "': unknown kind; use esrgan[:slim|medium|thick|PATH], torchscript:PATH, "
                    "command:TEMPLATE or none");

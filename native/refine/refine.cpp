@@ -42,6 +42,7 @@ struct RefineState {
   std::vector<RefineView> views;
   std::vector<int> used;            // views whose mask is not empty
   std::vector<int64_t> fixed_rows;  // Gaussians rendered but not optimised
+  std::vector<std::vector<int64_t>> fixed_in_rect;  // per view: the fixed rows that reach its rect
   TrainableGaussians trainable;
   RenderOptions options;            // background, threads (no rect)
   RenderWorkspace ws;
@@ -66,6 +67,22 @@ int dilation_for(const Camera& c, int setting) {
   return setting >= 0 ? setting : std::max(2, int(std::lround(0.015 * std::max(c.width, c.height))));
 }
 
+// The fixed rows whose splats are binned into a tile of the view's rect; the others cannot change
+// any of its pixels, so leaving them out renders the rect bit for bit the same, faster.
+std::vector<int64_t> fixed_rows_in_rect(const GaussianScene& scene, const std::vector<int64_t>& fixed,
+                                        const RefineView& view, RenderOptions options, RenderWorkspace& ws) {
+  std::vector<int64_t> kept;
+  if (view.rect.width() == 0) return kept;
+  options.use_rect = true;
+  options.rect = view.rect;
+  Image scratch(view.rect.width(), view.rect.height(), 3);
+  const SplatSource src = splat_source(scene, fixed.data(), int64_t(fixed.size()));
+  render_forward(&src, 1, view.camera, options, ws, {scratch.data.data(), nullptr, nullptr});
+  for (size_t r = 0; r < fixed.size(); ++r)
+    if (ws.tiles_touched[r]) kept.push_back(fixed[r]);
+  return kept;
+}
+
 // I_gt, M and the render rect of every view.
 void prepare_views(RefineState& st, const GaussianScene& scene, const GaussianScene& original,
                    const std::vector<Camera>& cameras, const std::vector<Image>& images, RefineReport& report) {
@@ -79,14 +96,19 @@ void prepare_views(RefineState& st, const GaussianScene& scene, const GaussianSc
       view.gt = images.empty() ? render_full(&original_all, 1, view.camera, st.options, st.ws) : images[v];
       view.supervision = view.gt;
     }
-    StageTimer t{report, "masks"};
-    view.mask = footprint_mask(scene, moved, view.camera, st.settings.mask_alpha, st.settings.threads, st.ws);
-    mask_union(view.mask, footprint_mask(original, moved, view.camera, st.settings.mask_alpha, st.settings.threads, st.ws));
-    const int dilation = dilation_for(view.camera, st.settings.mask_dilation);
-    report.mask_dilation = std::max(report.mask_dilation, dilation);
-    dilate_mask(view.mask, dilation);
-    view.rect = mask_rect(view.mask, std::max(raster::kTile, dilation));
-    if (view.rect.width() > 0) st.used.push_back(int(v));
+    {
+      StageTimer t{report, "masks"};
+      view.mask = footprint_mask(scene, moved, view.camera, st.settings.mask_alpha, st.settings.threads, st.ws);
+      mask_union(view.mask,
+                 footprint_mask(original, moved, view.camera, st.settings.mask_alpha, st.settings.threads, st.ws));
+      const int dilation = dilation_for(view.camera, st.settings.mask_dilation);
+      report.mask_dilation = std::max(report.mask_dilation, dilation);
+      dilate_mask(view.mask, dilation);
+      view.rect = mask_rect(view.mask, std::max(raster::kTile, dilation));
+      if (view.rect.width() > 0) st.used.push_back(int(v));
+    }
+    StageTimer t{report, "culling"};
+    st.fixed_in_rect.push_back(fixed_rows_in_rect(scene, st.fixed_rows, view, st.options, st.ws));
     st.views.push_back(std::move(view));
   }
 }
@@ -142,7 +164,8 @@ double train_step(RefineState& st, const GaussianScene& scene, int view_index, t
                   RefineReport& report) {
   const RefineView& view = st.views[view_index];
   RasterizeCall call;
-  call.fixed = splat_source(scene, st.fixed_rows.data(), int64_t(st.fixed_rows.size()));
+  const std::vector<int64_t>& fixed = st.fixed_in_rect[view_index];
+  call.fixed = splat_source(scene, fixed.data(), int64_t(fixed.size()));
   call.camera = view.camera;
   call.options = st.options;
   call.options.use_rect = true;
@@ -215,7 +238,8 @@ int set_refine_threads(int requested) {
 
 RefineReport refine_appearance(GaussianScene& scene, const GaussianScene& original, const std::vector<Camera>& cameras,
                                const std::vector<Image>& images, const ImagePrior& prior,
-                               const RefineSettings& settings, const RefineProgressFn& progress) {
+                               const RefineSettings& settings, const RefineProgressFn& progress,
+                               std::vector<RefineView>* views_out) {
   const auto start = Clock::now();
   check_refine_settings(settings);
   check_refine_inputs(scene, original, cameras, images);
@@ -255,6 +279,7 @@ RefineReport refine_appearance(GaussianScene& scene, const GaussianScene& origin
     StageTimer t{report, "write_back"};
     st.trainable.scatter(scene);
   }
+  if (views_out) *views_out = std::move(st.views);
   report.seconds["total"] = seconds_since(start);
   return report;
 }

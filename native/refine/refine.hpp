@@ -9,6 +9,7 @@
 #include "camera/camera.hpp"
 #include "core/gaussian_scene.hpp"
 #include "core/image.hpp"
+#include "refine/dataset_update.hpp"
 #include "refine/image_prior.hpp"
 #include "refine/refine_settings.hpp"
 
@@ -22,6 +23,7 @@ namespace arapgs {
 // images    I_gt per camera (h x w x 3, [0, 1]); empty: renders of `original` from the cameras.
 // prior     enhances renders at 1/prior.scale() of the supervision resolution.
 // progress  called after every iteration; returning true stops there (report.cancelled).
+// views_out when not null, receives every view's camera, I_gt, final supervision, mask and rect.
 // Throws InputError for bad inputs or settings, when nothing moved, when no camera sees the moved
 // Gaussians, and when the prior fails.
 // Sets libtorch's intra-op threads (which also become the OpenMP default of the calling thread)
@@ -32,6 +34,7 @@ int set_refine_threads(int requested);
 
 RefineReport refine_appearance(GaussianScene& scene, const GaussianScene& original, const std::vector<Camera>& cameras,
                                const std::vector<Image>& images, const ImagePrior& prior,
-                               const RefineSettings& settings, const RefineProgressFn& progress);
+                               const RefineSettings& settings, const RefineProgressFn& progress,
+                               std::vector<RefineView>* views_out = nullptr);
 
 }  // namespace arapgs

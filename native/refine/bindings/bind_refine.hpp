@@ -12,6 +12,7 @@ namespace py = pybind11;
 
 void bind_priors(py::module_& m);
 void bind_refinement(py::module_& m);
+void bind_refine_parts(py::module_& m);
 
 // (h, w, c) float32 array -> Image copy; throws InputError naming `what` for another shape.
 Image image_from_array(const py::array& a, const char* what);

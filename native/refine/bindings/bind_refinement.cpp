@@ -88,6 +88,22 @@ py::dict report_to_dict(const RefineReport& r) {
   return d;
 }
 
+py::list views_to_list(const std::vector<RefineView>& views) {
+  py::list out;
+  for (const auto& v : views) {
+    py::dict d;
+    d["camera"] = v.camera;
+    d["gt"] = array_from_image(v.gt);
+    d["supervision"] = array_from_image(v.supervision);
+    py::array_t<bool> mask({py::ssize_t(v.mask.height), py::ssize_t(v.mask.width)});
+    std::copy(v.mask.data.begin(), v.mask.data.end(), mask.mutable_data());
+    d["mask"] = mask;
+    d["rect"] = py::make_tuple(v.rect.x0, v.rect.y0, v.rect.x1, v.rect.y1);
+    out.append(d);
+  }
+  return out;
+}
+
 // Wraps a Python callable(iteration, iterations, loss, seconds_left) -> bool; pending signals
 // (Ctrl-C) are raised from it, which stops the run with the scene unchanged.
 RefineProgressFn progress_from(const py::object& callback) {
@@ -109,7 +125,7 @@ void bind_refinement(py::module_& m) {
       "refine",
       [](GaussianScene& scene, const GaussianScene& original, const std::vector<Camera>& cameras,
          const std::optional<std::vector<py::array>>& images, const ImagePrior& prior, const py::dict& settings,
-         const py::object& progress) {
+         const py::object& progress, bool keep_images) {
         std::vector<Image> gt;
         if (images)
           for (size_t i = 0; i < images->size(); ++i)
@@ -117,14 +133,17 @@ void bind_refinement(py::module_& m) {
         const RefineSettings s = settings_from_dict(settings);
         const RefineProgressFn fn = progress_from(progress);
         RefineReport report;
+        std::vector<RefineView> views;
         {
           py::gil_scoped_release release;
-          report = refine_appearance(scene, original, cameras, gt, prior, s, fn);
+          report = refine_appearance(scene, original, cameras, gt, prior, s, fn, keep_images ? &views : nullptr);
         }
-        return report_to_dict(report);
+        py::dict d = report_to_dict(report);
+        if (keep_images) d["images"] = views_to_list(views);
+        return d;
       },
       py::arg("scene"), py::arg("original"), py::arg("cameras"), py::arg("images"), py::arg("prior"),
-      py::arg("settings"), py::arg("progress") = py::none(),
+      py::arg("settings"), py::arg("progress") = py::none(), py::arg("keep_images") = false,
       "Refines the moved Gaussians of `scene` in place; returns the report dict (see arap_gs.refine).");
 }
 

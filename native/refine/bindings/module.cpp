@@ -9,4 +9,5 @@ PYBIND11_MODULE(_refine, m) {
   m.doc() = "ARAP-GS appearance refinement (libtorch); see arap_gs.refine for the documented API";
   arapgs::py_bind::bind_priors(m);
   arapgs::py_bind::bind_refinement(m);
+  arapgs::py_bind::bind_refine_parts(m);
 }
