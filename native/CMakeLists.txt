@@ -18,11 +18,55 @@ arapgs_area(deform)
 target_link_libraries(arapgs_deform PUBLIC arapgs_spatial arapgs_core PRIVATE nlohmann_json::nlohmann_json)
 arapgs_area(render)
 target_link_libraries(arapgs_render PUBLIC arapgs_core)
+arapgs_area(camera)
+target_link_libraries(arapgs_camera PUBLIC arapgs_core PRIVATE nlohmann_json::nlohmann_json)
+arapgs_area(metrics)
+target_link_libraries(arapgs_metrics PUBLIC arapgs_camera arapgs_core)
+# Image I/O is optional: OpenImageIO's CMake config is broken on Debian 12
+# without OpenCV headers, so it is found through its pkg-config file.
+if(ARAPGS_WITH_IMAGES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  arapgs_area(image)
+  target_link_libraries(arapgs_image PUBLIC arapgs_core PRIVATE PkgConfig::OpenImageIO)
+endif()
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_io arapgs_spatial arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_metrics arapgs_camera arapgs_io arapgs_spatial
+                      arapgs_core)
+if(ARAPGS_WITH_IMAGES)
+  target_link_libraries(_core PRIVATE arapgs_image)
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=1)
+else()
+  target_compile_definitions(_core PRIVATE ARAPGS_WITH_IMAGES=0)
+endif()
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+
+# The refinement stage (libtorch) is a separate module, arap_gs._refine, so that
+# the deformation path builds and imports without libtorch.
+if(ARAPGS_WITH_TORCH)
+  find_package(Torch CONFIG QUIET)
+  if(Torch_FOUND)
+    arapgs_area(refine)
+    target_link_libraries(arapgs_refine PUBLIC arapgs_render arapgs_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+    if(ARAPGS_WITH_IMAGES)  # the command prior exchanges images with its program as files
+      target_link_libraries(arapgs_refine PRIVATE arapgs_image)
+      target_compile_definitions(arapgs_refine PRIVATE ARAPGS_WITH_IMAGES=1)
+    else()
+      target_compile_definitions(arapgs_refine PRIVATE ARAPGS_WITH_IMAGES=0)
+    endif()
+    file(GLOB _refine_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/refine/bindings/*.cpp)
+    pybind11_add_module(_refine MODULE ${_refine_binding_sources})
+    target_link_libraries(_refine PRIVATE arapgs_refine arapgs_core)
+    set_target_properties(_refine PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+  else()
+    message(WARNING "libtorch not found (Debian: libtorch-dev): arap_gs._refine (appearance refinement) is not built")
+  endif()
+endif()

@@ -46,6 +46,27 @@ _EXPORTS = {
     "render": "render",
     "render_backward": "render",
     "scaled_camera": "render",
+    "load_cameras": "cameras",
+    "read_colmap": "cameras",
+    "orbit_cameras": "cameras",
+    "orbit_radius": "cameras",
+    "look_at": "cameras",
+    "resize_camera": "cameras",
+    "estimate_up": "cameras",
+    "read_image": "images",
+    "write_image": "images",
+    "read_image_info": "images",
+    "image_io_available": "images",
+    "psnr": "metrics",
+    "mse": "metrics",
+    "ssim": "metrics",
+    "ssim_backward": "metrics",
+    "dai": "metrics",
+    "refine": "refine",
+    "load_prior": "refine",
+    "model_cache_dir": "refine",
+    "orbit_around_edit": "refine",
+    "moved_mask": "refine",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",
@@ -62,13 +83,12 @@ def __getattr__(name):
     import importlib
 
     module = importlib.import_module(f".{module_name}", __name__)
-    value = getattr(module, name)
-    globals()[name] = value
-    # Importing a submodule binds its name in this package (arap_gs.deform = the module);
-    # where a public function has that name, the function must win.
-    if module_name in _EXPORTS and _EXPORTS[module_name] == module_name:
-        globals()[module_name] = getattr(module, module_name)
-    return value
+    # Importing a submodule binds it as a package attribute, which would shadow a function of the
+    # same name (arap_gs.render, arap_gs.refine): bind every name the submodule exports instead.
+    for export, home in _EXPORTS.items():
+        if home == module_name:
+            globals()[export] = getattr(module, export)
+    return globals()[name]
 
 
 def __dir__():

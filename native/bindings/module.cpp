@@ -16,4 +16,7 @@ PYBIND11_MODULE(_core, m) {
   arapgs::py_bind::bind_spatial(m);
   arapgs::py_bind::bind_deform(m);
   arapgs::py_bind::bind_render(m);
+  arapgs::py_bind::bind_camera_io(m);
+  arapgs::py_bind::bind_image(m);
+  arapgs::py_bind::bind_metrics(m);
 }
