@@ -18,6 +18,8 @@ def test_zip_holds_package_engine_and_both_manifests(tmp_path):
     assert all(n.startswith("arap_gs/") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
     assert any(re.fullmatch(r"arap_gs/_core\.cpython-311-x86_64-linux-gnu\.so", n) for n in names)
+    for built in (ROOT / "addon" / "arap_gs").glob("_refine*.so"):  # the refinement module, when built
+        assert f"arap_gs/{built.name}" in names
     for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py"):
         assert required in names
     manifest = zipfile.ZipFile(path).read("arap_gs/blender_manifest.toml").decode()

@@ -172,7 +172,7 @@ def saturated_fraction(image):
 
 @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
-    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, F12."""
+    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
     blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
     out = tmp_path / "window"
     command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
@@ -195,4 +195,9 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert saturated_fraction(shot[:, :x]) > 0.02  # the splats, drawn by the renderer in the view
 
     assert results["deform_moved"] > 0.1 and results["undo_max_difference"] == 0.0
+    assert results["refine_invoke"] == ["RUNNING_MODAL"]  # the worker runs while the window stays live
+    assert results["state_before_escape"] == "running" and results["state_after_escape"] == "cancelled"
+    assert results["f_dc_after_escape"] == results["f_dc_before_refine"]  # Esc: unchanged
+    assert results["state_after_refine"] == "finished"
+    assert results["f_dc_after_refine"] != results["f_dc_before_refine"]  # a full run writes its result
     assert saturated_fraction(read_png(results["f12"])) > 0.05

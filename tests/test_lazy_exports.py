@@ -3,18 +3,29 @@
 import subprocess
 import sys
 
-import pytest
-
-import arap_gs
 from conftest import ROOT
 
+# For each public name: a fresh import of the package (the compiled modules stay loaded), that
+# name first, then no public name may be shadowed by a submodule of the same name.
+CODE = """
+import sys, types
+import arap_gs
+names = sorted(arap_gs._EXPORTS)
+bad = {}
+for first in names:
+    for key in [k for k in sys.modules if k == "arap_gs" or (k.startswith("arap_gs.") and not k.startswith("arap_gs._"))]:
+        del sys.modules[key]
+    import arap_gs
+    getattr(arap_gs, first)
+    shadowed = [n for n in names if isinstance(getattr(arap_gs, n), types.ModuleType)]
+    if shadowed:
+        bad[first] = shadowed
+assert not bad, bad
+print(len(names))
+"""
 
-@pytest.mark.parametrize("first", sorted(arap_gs._EXPORTS))
-def test_public_names_resolve_in_any_order(first):
-    # A fresh interpreter: loading `first` must not shadow another public name with a submodule.
-    code = ("import arap_gs, types\n"
-            f"getattr(arap_gs, {first!r})\n"
-            "bad = [n for n in arap_gs._EXPORTS if isinstance(getattr(arap_gs, n), types.ModuleType)]\n"
-            "assert not bad, bad\n")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=str(ROOT / "addon"), capture_output=True, text=True)
+
+def test_public_names_resolve_in_any_order():
+    proc = subprocess.run([sys.executable, "-c", CODE], cwd=str(ROOT / "addon"), capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
+    assert int(proc.stdout.strip()) >= 20

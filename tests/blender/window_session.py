@@ -5,7 +5,8 @@
 
 Opens the ARAP-GS sidebar tab on the sample (Ctrl+Wheel over the sidebar, as a user
 switches tabs), takes a screenshot, runs Deform and then Undo (Ctrl-Z) through the
-window's undo stack, renders with F12 (the threaded render job) and saves the result.
+window's undo stack, starts Refine (modal, worker thread) and presses Esc, runs it again
+to the end, renders with F12 (the threaded render job) and saves the result.
 Writes DIR/results.json; steps run from a timer because the window must be drawn first.
 """
 
@@ -96,6 +97,59 @@ def deform_and_undo():
     RESULTS["undo_handle_z"] = float(bpy.data.objects["Figure.drag"].location.z)
 
 
+def f_dc(name):
+    mesh = bpy.data.objects[name].data
+    values = np.empty(len(mesh.vertices), dtype=np.float32)
+    mesh.attributes["f_dc_0"].data.foreach_get("value", values)
+    return values
+
+
+def start_refine_then_escape():
+    """Deform, start Refine (modal, worker thread), then press Esc while it runs."""
+    window, area, regions = view3d()
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 400, 64, 4
+    bpy.context.view_layer.objects.active = bpy.data.objects["Figure"]
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        assert bpy.ops.arap_gs.deform() == {"FINISHED"}
+        RESULTS["f_dc_before_refine"] = float(f_dc("Figure").sum())
+        RESULTS["refine_invoke"] = list(bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"))
+
+
+def press_escape():
+    window, area, regions = view3d()
+    from arap_gs.blender.operators.refine import STATES
+
+    RESULTS["state_before_escape"] = STATES.get("Figure")
+    window.event_simulate(type="ESC", value="PRESS")
+
+
+def check_escape_restored():
+    from arap_gs.blender.operators.refine import STATES
+
+    RESULTS["state_after_escape"] = STATES.get("Figure")
+    RESULTS["f_dc_after_escape"] = float(f_dc("Figure").sum())
+
+
+def start_refine_to_the_end():
+    window, area, regions = view3d()
+    bpy.context.preferences.addons["arap_gs"].preferences.refine_iterations = 6
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        RESULTS["refine_invoke_2"] = list(bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"))
+    RESULTS["refine_started"] = time.monotonic()
+
+
+def wait_refined():
+    changed = float(f_dc("Figure").sum()) != RESULTS["f_dc_before_refine"]
+    if not changed and time.monotonic() - RESULTS["refine_started"] < 90:
+        return False
+    from arap_gs.blender.operators.refine import STATES
+
+    RESULTS["f_dc_after_refine"] = float(f_dc("Figure").sum())
+    RESULTS["state_after_refine"] = STATES.get("Figure")
+    return True
+
+
 def start_f12():
     window, area, regions = view3d()
     bpy.context.scene.render.resolution_percentage = 50
@@ -113,7 +167,8 @@ def finish_f12():
 
 
 STEPS = [(1.0, prepare_view), (1.0, open_arap_tab), (8.0, screenshot), (0.5, deform_and_undo),
-         (0.5, start_f12), (0.5, finish_f12)]
+         (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
+         (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]
 
 
 def run_steps():

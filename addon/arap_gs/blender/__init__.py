@@ -16,9 +16,10 @@ native engine to register: without it the panel says why and what to do.
 import bpy
 
 from . import live, panels, properties, render_engine
-from .operators import edit, io_ply
+from .operators import edit, io_ply, refine
 
-CLASSES = properties.CLASSES + io_ply.CLASSES + edit.CLASSES + panels.CLASSES + render_engine.CLASSES
+CLASSES = (properties.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
+           + render_engine.CLASSES)
 MENUS = io_ply.MENUS
 
 

@@ -231,3 +231,68 @@ def live_update(splat, full=True):
     from .adapter import edit
 
     return edit.live_step(_splat(splat), full=full)
+
+
+# --- refinement ------------------------------------------------------------------------------
+
+REFINE_DEFAULTS = {"prior": "esrgan", "size": 256, "orbit": 24}
+
+
+def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=None, model_cache=None,
+                    iterations=None, size=None, orbit=None, seed=0):
+    """The arguments of arap_gs.refine for a splat object (read on the main thread).
+
+    cameras: ORBIT (automatic cameras around the edit), SCENE (the scene's camera
+    objects) or DATASET (``dataset``: a COLMAP / transforms.json / cameras.json path,
+    with ``images`` the folder of its photos). prior, model_cache, iterations,
+    size, orbit default to the add-on preferences.
+    """
+    from .adapter import refine_inputs as ri
+    from .properties import preferences
+
+    splat = _splat(splat)
+    prefs = preferences()
+    prior = prior or (prefs.prior_spec() if prefs is not None else REFINE_DEFAULTS["prior"])
+    model_cache = model_cache or (prefs.model_cache if prefs is not None and prefs.model_cache else None)
+    size = size or (prefs.refine_size if prefs is not None else REFINE_DEFAULTS["size"])
+    orbit = orbit or (prefs.refine_orbit if prefs is not None else REFINE_DEFAULTS["orbit"])
+    if iterations is None and prefs is not None and prefs.refine_iterations > 0:
+        iterations = prefs.refine_iterations
+    if cameras not in ri.CAMERA_SOURCES:
+        raise ValueError(f"cameras: expected one of {', '.join(ri.CAMERA_SOURCES)}, got {cameras!r}")
+    deformed, original = ri.scene_pair(splat)
+    options = {"prior": prior, "model_cache": model_cache, "iterations": iterations, "seed": seed,
+               "up": tuple(ri.local_up(splat)), "orbit": orbit, "size": size}
+    if cameras == "ORBIT":
+        camera_arg, images_arg = None, None
+    elif cameras == "SCENE":
+        camera_arg, images_arg = ri.scene_cameras(_context().scene, splat, size), None
+    else:
+        if not dataset:
+            raise ValueError("cameras DATASET: give the dataset's camera file or COLMAP model folder")
+        camera_arg, images_arg = os.fspath(dataset), (os.fspath(images) if images else None)
+    return (deformed, original, camera_arg, images_arg), options
+
+
+def refine(splat, cameras="ORBIT", progress=None, **settings):
+    """Refines the appearance of the moved Gaussians (synchronously); returns the engine's report.
+
+    Keywords as :func:`refine_settings`. ``progress(iteration, iterations, loss,
+    seconds_left)`` returning True cancels: the object is then left as it was and
+    arap_gs.Cancelled is raised.
+    """
+    from .. import Cancelled
+    from ..bridge.refine_job import RefineJob
+    from .adapter import refine_inputs as ri
+
+    splat = _splat(splat)
+    args, options = refine_settings(splat, cameras, **settings)
+    job = RefineJob(*args, listener=progress, **options)
+    job.start().wait()
+    state = job.poll()
+    if state == "failed":
+        raise job.error
+    if state == "cancelled":
+        raise Cancelled("refinement cancelled; the splat is unchanged")
+    ri.write_refined(splat, job.result)
+    return job.report

@@ -119,6 +119,14 @@ class ARAPGS_PT_edit(bpy.types.Panel):
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
+        from .operators.refine import STATES
+
+        row = layout.row(align=True)
+        row.enabled = so.has_rest_copies(splat)
+        running = STATES.get(splat.name) == "running"
+        row.operator("arap_gs.refine", text="Refining... (Esc)" if running else "Refine",
+                     icon="SHADERFX").cameras = "ORBIT"
+        row.operator("arap_gs.refine", text="", icon="CAMERA_DATA").cameras = "SCENE"
         column = layout.column(align=True)
         for name in ("nodes", "k", "k_interp", "iterations", "seed"):
             column.prop(s, name)

@@ -137,6 +137,29 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
         description="Seconds without handle movement after which the full update (all attributes) runs",
         default=0.3, min=0.05, max=5.0, subtype="TIME", unit="TIME")
 
+    prior: EnumProperty(
+        name="Image Prior", description="What enhances the renders that supervise the refinement",
+        items=[("esrgan", "ESRGAN (slim)", "UpscalerJS ESRGAN x2, slim model (fetched by scripts/setup.sh)"),
+               ("esrgan:medium", "ESRGAN (medium)", "UpscalerJS ESRGAN x2, medium model"),
+               ("esrgan:thick", "ESRGAN (thick)", "UpscalerJS ESRGAN x2, thick model"),
+               ("none", "None", "No enhancement: supervise with the renders themselves (the paper's ablation)"),
+               ("CUSTOM", "Custom", "A prior spec: esrgan:PATH, torchscript:PATH or command:TEMPLATE")],
+        default="esrgan")
+    prior_custom: StringProperty(name="Custom Prior", description="Prior spec used when Image Prior is Custom")
+    model_cache: StringProperty(
+        name="Model Cache", description="Folder holding the downloaded prior models (empty: the source tree's "
+        ".cache/models or $ARAPGS_MODEL_CACHE)", subtype="DIR_PATH")
+    refine_iterations: IntProperty(name="Refine Iterations",
+                                   description="Optimisation steps (0: by scene size, as in the paper)",
+                                   default=0, min=0, max=100000)
+    refine_size: IntProperty(name="Refine Image Size", description="Longest side of the supervision images",
+                             default=256, min=32, max=4096)
+    refine_orbit: IntProperty(name="Orbit Cameras", description="Cameras of the automatic orbit around the edit",
+                              default=24, min=1, max=512)
+
+    def prior_spec(self):
+        return self.prior_custom if self.prior == "CUSTOM" else self.prior
+
     def draw(self, context):
         from .. import native
 
@@ -154,6 +177,16 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
         row.prop(self, "live_nodes")
         row.prop(self, "live_iterations")
         layout.prop(self, "viewport_scale")
+        box = layout.box()
+        box.label(text="Refinement")
+        box.prop(self, "prior")
+        if self.prior == "CUSTOM":
+            box.prop(self, "prior_custom")
+        box.prop(self, "model_cache")
+        row = box.row()
+        row.prop(self, "refine_iterations")
+        row.prop(self, "refine_size")
+        row.prop(self, "refine_orbit")
 
 
 def _wrap(text, width):

@@ -1,0 +1,118 @@
+"""Refine: the appearance fine-tuning after a deformation, in a worker thread.
+
+invoke() prepares the inputs on the main thread and starts a RefineJob; modal()
+polls it from a window timer (progress bar, status text), Esc cancels (the
+object is left as it was), and on success the refined Gaussians are written
+back as one undo step. execute() (scripts, background mode) runs it to the end.
+"""
+
+import bpy
+from bpy.props import EnumProperty, StringProperty
+
+from .. import api
+from ..panels import active_splat
+from .common import USER_ERRORS, report_failure
+
+SOURCES = [("ORBIT", "Automatic Orbit", "Cameras on rings around the edited region, supervised by the original"),
+           ("SCENE", "Scene Cameras", "Every camera object of the scene, supervised by renders of the original"),
+           ("DATASET", "Dataset", "The cameras and photos of a dataset (COLMAP, transforms.json, cameras.json)")]
+
+
+# splat object name -> the state of its last refinement ("running", "finished", "cancelled", "failed"),
+# for the panel (and for checks of the modal flow).
+STATES = {}
+
+
+class ARAPGS_OT_refine(bpy.types.Operator):
+    """Fine-tune the moved Gaussians' appearance after a deformation (Esc cancels)"""
+
+    bl_idname = "arap_gs.refine"
+    bl_label = "Refine"
+    bl_options = {"REGISTER", "UNDO"}
+
+    cameras: EnumProperty(name="Cameras", description="Where the supervision views come from", items=SOURCES,
+                          default="ORBIT")
+    dataset: StringProperty(name="Dataset", description="Camera file or COLMAP model folder (for Dataset)",
+                            subtype="FILE_PATH")
+    images: StringProperty(name="Images", description="Folder of the dataset's photos (for Dataset)",
+                           subtype="DIR_PATH")
+
+    _job = None
+    _timer = None
+
+    @classmethod
+    def poll(cls, context):
+        splat = active_splat(context)
+        return splat is not None and STATES.get(splat.name) != "running"
+
+    def _start(self, context):
+        from ...bridge.refine_job import RefineJob
+
+        self._splat_name = active_splat(context).name
+        args, options = api.refine_settings(active_splat(context), self.cameras, dataset=self.dataset or None,
+                                            images=self.images or None)
+        return RefineJob(*args, **options).start()
+
+    def execute(self, context):
+        try:
+            report = api.refine(active_splat(context), self.cameras, dataset=self.dataset or None,
+                                images=self.images or None)
+        except USER_ERRORS as exc:
+            return report_failure(self, exc)
+        self.report({"INFO"}, f"Refined {report.get('trainable', report.get('moved', '?'))} Gaussians")
+        return {"FINISHED"}
+
+    def invoke(self, context, event):
+        try:
+            self._job = self._start(context)
+        except USER_ERRORS as exc:
+            return report_failure(self, exc)
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.25, window=context.window)
+        wm.progress_begin(0, 1000)
+        wm.modal_handler_add(self)
+        STATES[self._splat_name] = "running"
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context, event):
+        if event.type == "ESC":
+            self._job.cancel()
+            self._job.wait()
+            self._finish(context)
+            STATES[self._splat_name] = "cancelled"
+            self.report({"WARNING"}, "Refinement cancelled; the splat is unchanged")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}
+        state = self._job.poll()
+        if state == "running":
+            context.window_manager.progress_update(int(1000 * self._job.fraction()))
+            context.workspace.status_text_set(self._job.status())
+            return {"RUNNING_MODAL"}
+        self._finish(context)
+        STATES[self._splat_name] = state
+        return self._conclude(context, state)
+
+    def _conclude(self, context, state):
+        from ..adapter import refine_inputs
+
+        if state == "failed":
+            return report_failure(self, self._job.error)
+        if state == "cancelled":
+            return {"CANCELLED"}
+        splat = bpy.data.objects.get(self._splat_name)
+        if splat is None:
+            self.report({"ERROR"}, f"{self._splat_name!r} was deleted during the refinement")
+            return {"CANCELLED"}
+        refine_inputs.write_refined(splat, self._job.result)
+        self.report({"INFO"}, f"Refined {splat.name} in {sum(self._job.report.get('seconds', {}).values()):.1f} s")
+        return {"FINISHED"}
+
+    def _finish(self, context):
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+
+
+CLASSES = (ARAPGS_OT_refine,)
