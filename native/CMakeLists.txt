@@ -59,3 +59,28 @@ if(ARAPGS_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(arapgs_native_tests)
 endif()
+
+# The refinement stage (libtorch) is a separate module, arap_gs._refine, so that
+# the deformation path builds and imports without libtorch.
+if(ARAPGS_WITH_TORCH)
+  find_package(Torch CONFIG QUIET)
+  if(Torch_FOUND)
+    arapgs_area(refine)
+    target_link_libraries(arapgs_refine PUBLIC arapgs_render arapgs_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
+    if(ARAPGS_WITH_IMAGES)  # the command prior exchanges images with its program as files
+      target_link_libraries(arapgs_refine PRIVATE arapgs_image)
+      target_compile_definitions(arapgs_refine PRIVATE ARAPGS_WITH_IMAGES=1)
+    else()
+      target_compile_definitions(arapgs_refine PRIVATE ARAPGS_WITH_IMAGES=0)
+    endif()
+    file(GLOB _refine_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/refine/bindings/*.cpp)
+    pybind11_add_module(_refine MODULE ${_refine_binding_sources})
+    target_link_libraries(_refine PRIVATE arapgs_refine arapgs_core)
+    set_target_properties(_refine PROPERTIES
+      LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+      LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+  else()
+    message(WARNING "libtorch not found (Debian: libtorch-dev): arap_gs._refine (appearance refinement) is not built")
+  endif()
+endif()

@@ -62,6 +62,11 @@ _EXPORTS = {
     "Renderer": "rendering",
     "render": "rendering",
     "render_backward": "rendering",
+    "refine": "refinement",
+    "load_prior": "refinement",
+    "model_cache_dir": "refinement",
+    "orbit_around_edit": "refinement",
+    "moved_mask": "refinement",
     "native_available": "native",
     "native_error": "native",
     "SolverError": "native",
@@ -78,9 +83,12 @@ def __getattr__(name):
     import importlib
 
     module = importlib.import_module(f".{module_name}", __name__)
-    value = getattr(module, name)
-    globals()[name] = value
-    return value
+    # Importing a submodule binds it as a package attribute, which would shadow a function of the
+    # same name (arap_gs.render, arap_gs.refine): bind every name the submodule exports instead.
+    for export, home in _EXPORTS.items():
+        if home == module_name:
+            globals()[export] = getattr(module, export)
+    return globals()[name]
 
 
 def __dir__():

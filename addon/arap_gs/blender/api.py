@@ -1,0 +1,298 @@
+"""Scripting API of the Blender add-on, for ``blender -b --python script.py``.
+
+Every operator of the add-on calls one of these functions, so a script does
+exactly what the buttons do (see docs/blender.md for a complete example)::
+
+    from arap_gs.blender import api        # bl_ext.user_default.arap_gs.blender on 4.2+ extensions
+    obj = api.import_ply("scene.ply", axis="Y_DOWN")
+    api.export_ply(obj, "out.ply")
+
+Lengths and positions given to these functions are in Blender world space
+unless a name says otherwise; handles and recipes are converted to the splat
+object's local frame (the file's axes), where the engine works.
+Errors are ValueError (bad input, with what to do) or OSError (files).
+"""
+
+import os
+
+import numpy as np
+
+from ..bridge.settings import ExportSettings, ImportSettings
+from .adapter import splat_object as so
+
+IDENTITY_TOLERANCE = 1e-6
+
+
+def _context():
+    import bpy
+
+    return bpy.context
+
+
+# --- import / export -------------------------------------------------------------------------
+
+
+def import_ply(filepath, settings=None, collection=None, **options):
+    """Imports a 3DGS PLY as a splat object, links it and makes it active.
+
+    ``options`` are :class:`arap_gs.bridge.settings.ImportSettings` fields
+    (axis, quality, drop_nonfinite, standard_view). Returns the object.
+    """
+    from ..scene import load_ply
+
+    settings = settings or ImportSettings(filepath=os.fspath(filepath), **options)
+    context = _context()
+    scene = load_ply(settings.filepath, drop_nonfinite=settings.drop_nonfinite)
+    name = os.path.splitext(os.path.basename(settings.filepath))[0] or "Splat"
+    collection = collection or context.collection or context.scene.collection
+    obj = so.create_splat_object(scene, name, collection, source_path=os.path.abspath(settings.filepath),
+                                 axis=settings.axis, quality=settings.quality)
+    if settings.standard_view:
+        context.scene.view_settings.view_transform = "Standard"
+    _make_active(context, obj)
+    return obj
+
+
+def new_splat_object(scene, name="Splat", axis="NONE", quality=False, collection=None):
+    """A splat object holding ``scene`` (an arap_gs.Scene made in memory); linked and active."""
+    context = _context()
+    collection = collection or context.collection or context.scene.collection
+    obj = so.create_splat_object(scene, name, collection, axis=axis, quality=quality)
+    _make_active(context, obj)
+    return obj
+
+
+def _make_active(context, obj):
+    for other in context.view_layer.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj
+
+
+def export_scene(obj, apply_transform=True, keep_layout=True):
+    """The arap_gs.Scene that export writes: current state, transform baked when asked."""
+    scene = so.scene_from_object(obj, rest=False, keep_layout=keep_layout)
+    if not apply_transform:
+        return scene
+    matrix = so.data_transform(obj)
+    if np.allclose(matrix, np.eye(4), atol=IDENTITY_TOLERANCE):
+        return scene
+    from .. import transform_scene
+
+    return transform_scene(scene, matrix)
+
+
+def export_ply(obj, filepath, settings=None, **options):
+    """Writes a splat object as a 3DGS PLY (temporary file renamed into place).
+
+    ``options`` are :class:`arap_gs.bridge.settings.ExportSettings` fields.
+    Refuses to write over the object's own source file unless
+    ``overwrite_source``. Returns the path written.
+    """
+    from ..scene import save_ply
+
+    settings = settings or ExportSettings(filepath=os.fspath(filepath), **options)
+    so.record(obj)  # a clear error for objects that are not splats
+    check_not_source(obj, settings)
+    scene = export_scene(obj, settings.apply_transform, keep_layout=settings.layout == "SOURCE")
+    save_ply(scene, settings.filepath, ascii=settings.ascii, keep_source_layout=settings.layout == "SOURCE")
+    return settings.filepath
+
+
+def check_not_source(obj, settings):
+    source = so.settings(obj).source_path
+    if settings.overwrite_source or not source or not os.path.exists(settings.filepath):
+        return
+    if os.path.samefile(settings.filepath, source):
+        raise ValueError(f"{settings.filepath} is the file {obj.name!r} was imported from; choose another "
+                         "name or enable 'Overwrite Source' to replace it")
+
+
+# --- handles ---------------------------------------------------------------------------------
+
+PLACEMENTS = ("CURSOR", "SELECTED", "NEAREST")
+DEFAULT_RADIUS_FRACTION = 0.15
+
+
+def _splat(obj):
+    """The splat object itself, or the splat a handle belongs to."""
+    from .adapter import handles as ah
+
+    if obj is not None and getattr(obj, "arap_gs_handle", None) is not None and obj.arap_gs_handle.is_handle:
+        obj = ah.handle_settings(obj).splat
+    so.record(obj)
+    return obj
+
+
+def default_radius(splat):
+    from .adapter import handles as ah
+    from .properties import preferences
+
+    prefs = preferences()
+    fraction = prefs.handle_radius if prefs is not None else DEFAULT_RADIUS_FRACTION
+    return fraction * ah.splat_extent(splat)
+
+
+def handle_placement(splat, at="CURSOR", location=None):
+    """(local position (3,), radius or None) of a new handle, in the splat's frame.
+
+    at: CURSOR (the 3D cursor), SELECTED (the centroid of the vertices selected
+    in edit mode; the radius then covers them), NEAREST (the Gaussian nearest
+    to the 3D cursor); ``location`` (world, 3 floats) overrides the cursor.
+    """
+    from .adapter import handles as ah
+
+    if at not in PLACEMENTS:
+        raise ValueError(f"at: expected one of {', '.join(PLACEMENTS)}, got {at!r}")
+    cursor = location if location is not None else _context().scene.cursor.location
+    local_cursor = ah.to_local_point(splat, tuple(cursor))
+    if at == "CURSOR":
+        return local_cursor, None
+    if at == "NEAREST":
+        return ah.nearest_gaussian(splat, local_cursor), None
+    points = ah.selected_points(splat)
+    if len(points) == 0:
+        raise ValueError(f"no Gaussians of {splat.name!r} are selected: select some in Edit Mode first")
+    center = points.mean(axis=0)
+    spread = float(np.sqrt(((points - center) ** 2).sum(axis=1)).max())
+    return center, (1.05 * spread if spread > 0 else None)
+
+
+def add_handle(splat, kind="DRAG", at="CURSOR", radius=None, location=None):
+    """Adds a handle empty (kind DRAG or ANCHOR) to a splat object; returns it.
+
+    ``radius`` is in the splat's local frame (default: the selection's spread
+    for SELECTED, else the preference's fraction of the splat's size).
+    """
+    from .adapter import handles as ah
+
+    splat = _splat(splat)
+    position, suggested = handle_placement(splat, at, location)
+    radius = radius or suggested or default_radius(splat)
+    return ah.create_handle(splat, kind, position, radius)
+
+
+def handles(splat):
+    from .adapter import handles as ah
+
+    return ah.handles_of(_splat(splat))
+
+
+def handles_to_rest(splat):
+    """Moves every handle back to its rest pose (the edit then does nothing)."""
+    from .adapter import handles as ah
+
+    for empty in ah.handles_of(_splat(splat)):
+        ah.move_to_rest(empty)
+
+
+# --- the edit --------------------------------------------------------------------------------
+
+
+def recipe(splat):
+    """The edit as the engine's recipe (dict; lengths in the splat's local frame)."""
+    from .adapter import edit
+
+    return edit.recipe_of(_splat(splat))[0]
+
+
+def write_recipe(splat, filepath):
+    """Writes the edit as a JSON recipe (``python3 -m arap_gs deform`` reads it)."""
+    import json
+
+    text = json.dumps(recipe(splat), indent=2)
+    temporary = os.fspath(filepath) + ".tmp"
+    with open(temporary, "w", encoding="utf-8") as f:
+        f.write(text + "\n")
+    os.replace(temporary, filepath)
+    return filepath
+
+
+def deform(splat, progress=None):
+    """Deforms the splat from its rest state by its handles; returns a summary dict.
+
+    ``progress(stage, fraction)`` is called as the engine works; returning True
+    cancels (arap_gs.Cancelled; the object is then unchanged).
+    """
+    from .adapter import edit
+
+    return edit.deform(_splat(splat), progress)[0]
+
+
+def reset(splat):
+    """Restores the splat's rest state (the handles stay where they are)."""
+    from .adapter import edit
+
+    return edit.reset(_splat(splat))
+
+
+def live_update(splat, full=True):
+    """One live-mode update from the handles' current poses (what the timer does)."""
+    from .adapter import edit
+
+    return edit.live_step(_splat(splat), full=full)
+
+
+# --- refinement ------------------------------------------------------------------------------
+
+REFINE_DEFAULTS = {"prior": "esrgan", "size": 256, "orbit": 24}
+
+
+def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=None, model_cache=None,
+                    iterations=None, size=None, orbit=None, seed=0):
+    """The arguments of arap_gs.refine for a splat object (read on the main thread).
+
+    cameras: ORBIT (automatic cameras around the edit), SCENE (the scene's camera
+    objects) or DATASET (``dataset``: a COLMAP / transforms.json / cameras.json path,
+    with ``images`` the folder of its photos). prior, model_cache, iterations,
+    size, orbit default to the add-on preferences.
+    """
+    from .adapter import refine_inputs as ri
+    from .properties import preferences
+
+    splat = _splat(splat)
+    prefs = preferences()
+    prior = prior or (prefs.prior_spec() if prefs is not None else REFINE_DEFAULTS["prior"])
+    model_cache = model_cache or (prefs.model_cache if prefs is not None and prefs.model_cache else None)
+    size = size or (prefs.refine_size if prefs is not None else REFINE_DEFAULTS["size"])
+    orbit = orbit or (prefs.refine_orbit if prefs is not None else REFINE_DEFAULTS["orbit"])
+    if iterations is None and prefs is not None and prefs.refine_iterations > 0:
+        iterations = prefs.refine_iterations
+    if cameras not in ri.CAMERA_SOURCES:
+        raise ValueError(f"cameras: expected one of {', '.join(ri.CAMERA_SOURCES)}, got {cameras!r}")
+    deformed, original = ri.scene_pair(splat)
+    options = {"prior": prior, "model_cache": model_cache, "iterations": iterations, "seed": seed,
+               "up": tuple(ri.local_up(splat)), "orbit": orbit, "size": size}
+    if cameras == "ORBIT":
+        camera_arg, images_arg = None, None
+    elif cameras == "SCENE":
+        camera_arg, images_arg = ri.scene_cameras(_context().scene, splat, size), None
+    else:
+        if not dataset:
+            raise ValueError("cameras DATASET: give the dataset's camera file or COLMAP model folder")
+        camera_arg, images_arg = os.fspath(dataset), (os.fspath(images) if images else None)
+    return (deformed, original, camera_arg, images_arg), options
+
+
+def refine(splat, cameras="ORBIT", progress=None, **settings):
+    """Refines the appearance of the moved Gaussians (synchronously); returns the engine's report.
+
+    Keywords as :func:`refine_settings`. ``progress(iteration, iterations, loss,
+    seconds_left)`` returning True cancels: the object is then left as it was and
+    arap_gs.Cancelled is raised.
+    """
+    from .. import Cancelled
+    from ..bridge.refine_job import RefineJob
+    from .adapter import refine_inputs as ri
+
+    splat = _splat(splat)
+    args, options = refine_settings(splat, cameras, **settings)
+    job = RefineJob(*args, listener=progress, **options)
+    job.start().wait()
+    state = job.poll()
+    if state == "failed":
+        raise job.error
+    if state == "cancelled":
+        raise Cancelled("refinement cancelled; the splat is unchanged")
+    ri.write_refined(splat, job.result)
+    return job.report

@@ -1,0 +1,203 @@
+"""The Blender add-on in Debian's real Blender, run from plain pytest.
+
+Each test starts Blender in background mode with a fresh user folder
+(BLENDER_USER_SCRIPTS / BLENDER_USER_CONFIG in a temporary directory) and runs
+tests/blender/run.py, which runs pytest inside Blender on tests/blender/check_*.py.
+"""
+
+import json
+import os
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+from conftest import DATA, ROOT
+
+BLENDER = shutil.which("blender")
+RUN = ROOT / "tests" / "blender" / "run.py"
+CHECKS = ROOT / "tests" / "blender"
+pytestmark = pytest.mark.skipif(BLENDER is None, reason="Blender is not installed (apt-get install blender)")
+
+
+def blender_env(tmp_path, **extra):
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    env.update(BLENDER_USER_SCRIPTS=str(tmp_path / "user" / "scripts"),
+               BLENDER_USER_CONFIG=str(tmp_path / "user" / "config"),
+               ARAPGS_TEST_DATA=str(DATA), **extra)
+    return env
+
+
+def run_checks(tmp_path, loader, checks, timeout=300, **env):
+    command = [BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", "--python", str(RUN), "--",
+               *loader, *[str(CHECKS / c) for c in checks], "--basetemp", str(tmp_path / "inner")]
+    proc = subprocess.run(command, env=blender_env(tmp_path, **env), capture_output=True, text=True,
+                          timeout=timeout, cwd=str(tmp_path))
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0, output[-8000:]
+    return output
+
+
+@pytest.fixture(scope="module")
+def addon_zip():
+    proc = subprocess.run(["bash", str(ROOT / "scripts" / "package.sh"), "--no-build"], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return pathlib.Path(proc.stdout.strip().splitlines()[-1])
+
+
+# Every tests/blender/check_*.py but check_no_native.py (run.py's default set).
+IN_BLENDER_CHECKS = sorted(p.name for p in CHECKS.glob("check_*.py") if p.name != "check_no_native.py")
+
+
+def test_installed_zip_in_blender(tmp_path, addon_zip):
+    output = run_checks(tmp_path, ["--install-zip", str(addon_zip)], IN_BLENDER_CHECKS,
+                        ARAPGS_EXPECT_INSTALLED="1")
+    assert " passed" in output and "failed" not in output
+
+
+def test_addon_registers_without_native_module(tmp_path):
+    package = tmp_path / "addons" / "arap_gs"
+    shutil.copytree(ROOT / "addon" / "arap_gs", package,
+                    ignore=shutil.ignore_patterns("_core*.so", "__pycache__"))
+    output = run_checks(tmp_path, ["--module-path", str(package.parent)], ["check_no_native.py"])
+    assert "3 passed" in output
+
+
+SAMPLE = ROOT / "blend_samples" / "figure_and_bar.blend"
+
+
+def blender(tmp_path, *args, timeout=300, **env):
+    command = [BLENDER, "-b", *map(str, args)]
+    proc = subprocess.run(command, env=blender_env(tmp_path, **env), capture_output=True, text=True,
+                          timeout=timeout, cwd=str(tmp_path))
+    assert proc.returncode == 0, (proc.stdout + proc.stderr)[-6000:]
+    return proc.stdout
+
+
+def read_png(path):
+    """(H, W, 4) uint8 pixels of a PNG, decoded with zlib only (no image library needed)."""
+    import struct
+    import zlib
+
+    data = pathlib.Path(path).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, chunks = 8, {}
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        chunks.setdefault(kind, []).append(data[pos + 8:pos + 8 + length])
+        pos += 12 + length
+    width, height, depth, color_type = struct.unpack(">IIBB", chunks[b"IHDR"][0][:10])
+    assert depth == 8 and color_type in (2, 6), (depth, color_type)
+    channels = 3 if color_type == 2 else 4
+    raw = zlib.decompress(b"".join(chunks[b"IDAT"]))
+    stride = width * channels
+    rows, previous = [], bytearray(stride)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - channels] if i >= channels else 0
+            b, c = previous[i], previous[i - channels] if i >= channels else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        previous = line
+    import numpy as np
+
+    image = np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(height, width, channels)
+    return image if channels == 4 else np.concatenate([image, np.full((height, width, 1), 255, np.uint8)], 2)
+
+
+def test_sample_runs_headless_and_matches_the_engine(tmp_path, addon_zip):
+    """The README's main job as a user with the add-on installed runs it, and `-f 1` renders the file."""
+    import numpy as np
+
+    import arap_gs
+
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "demo"
+    blender(tmp_path, SAMPLE, "--python-exit-code", "1", "--python", ROOT / "blend_samples" / "run_sample.py",
+            "--", "--out", out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["objects"]) == {"Figure", "Bar"}
+    for name, entry in summary["objects"].items():
+        recipe = arap_gs.load_recipe(out / f"{name}_recipe.json")
+        expected, _ = arap_gs.deform(arap_gs.load_ply(out / f"{name}.ply"), recipe)
+        edited = arap_gs.load_ply(out / f"{name}_edited.ply")
+        assert entry["deform"]["moved_gaussians"] > 1000
+        for field in ("means", "rotations", "log_scales", "f_rest", "f_dc", "opacity"):
+            np.testing.assert_allclose(getattr(edited, field), getattr(expected, field), atol=1e-6, err_msg=field)
+
+    before, after = read_png(out / "before.png"), read_png(out / "after.png")
+    assert before.shape == after.shape == (400, 640, 4)
+    changed = np.abs(before.astype(int) - after.astype(int)).max(axis=2) > 8
+    assert 0.005 < changed.mean() < 0.3  # the head and the bar's end moved, the rest did not
+
+    # `blender -b file.blend -f 1`: the render engine from the saved preferences renders the file as saved.
+    blender(tmp_path, SAMPLE, "-o", tmp_path / "frame_####", "-F", "PNG", "-f", "1")
+    frame = read_png(tmp_path / "frame_0001.png")
+    assert np.abs(frame.astype(int) - before.astype(int)).max() <= 1
+
+
+def test_committed_sample_is_what_the_script_makes(tmp_path):
+    import numpy as np
+
+    blender(tmp_path, "--factory-startup", "--python", ROOT / "blend_samples" / "make_samples.py", "--",
+            "--out", tmp_path)
+    dumps = []
+    for name, blend in (("committed", SAMPLE), ("made", tmp_path / "figure_and_bar.blend")):
+        target = tmp_path / f"{name}.npz"
+        blender(tmp_path, "--factory-startup", blend, "--python", CHECKS / "dump_splats.py", "--", target)
+        dumps.append(np.load(target))
+    committed, made = dumps
+    assert sorted(committed.files) == sorted(made.files) and len(committed.files) > 20
+    for key in committed.files:
+        np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
+    assert SAMPLE.stat().st_size < 3e6
+
+
+def saturated_fraction(image):
+    rgb = image[..., :3].astype(int)
+    return float(((rgb.max(axis=2) - rgb.min(axis=2)) > 80).mean())
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
+def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
+    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "window"
+    command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
+               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / "window_session.py"),
+               "--", "--out", str(out)]
+    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=240,
+                          cwd=str(tmp_path))
+    results_file = out / "results.json"
+    assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
+    results = json.loads(results_file.read_text())
+    assert "error" not in results, results["error"]
+    assert results["steps"][-1] == "finish_f12"
+
+    shot = read_png(results["screenshot"])
+    assert shot.shape[:2] == (800, 1280)
+    assert shot[..., :3].std() > 20  # not a blank window
+    x, y, w, h = results["sidebar_region"]  # window coordinates, origin bottom-left
+    sidebar = shot[800 - (y + h):800 - y, x:x + w]
+    assert (sidebar[..., :3].max(axis=2) > 200).mean() > 0.01  # the panel's text is drawn
+    assert saturated_fraction(shot[:, :x]) > 0.02  # the splats, drawn by the renderer in the view
+
+    assert results["deform_moved"] > 0.1 and results["undo_max_difference"] == 0.0
+    assert results["refine_invoke"] == ["RUNNING_MODAL"]  # the worker runs while the window stays live
+    assert results["state_before_escape"] == "running" and results["state_after_escape"] == "cancelled"
+    assert results["f_dc_after_escape"] == results["f_dc_before_refine"]  # Esc: unchanged
+    assert results["state_after_refine"] == "finished"
+    assert results["f_dc_after_refine"] != results["f_dc_before_refine"]  # a full run writes its result
+    assert saturated_fraction(read_png(results["f12"])) > 0.05
