@@ -72,7 +72,7 @@ def moved_mask(deformed, original, threshold=None):
     return np.linalg.norm(deformed.means.astype(np.float64) - original.means, axis=1) > float(threshold)
 
 
-def orbit_around_edit(deformed, original, count=24, size=256, up=(0.0, -1.0, 0.0), threshold=None, margin=1.6,
+def orbit_around_edit(deformed, original, count=24, size=256, up=(0.0, -1.0, 0.0), threshold=None, margin=1.15,
                       fov_x_deg=50.0):
     """Cameras on two rings (15 and 45 degrees of elevation) around the edited region: the box of the
     moved Gaussians before and after the edit, filling the view ``1/margin``.
