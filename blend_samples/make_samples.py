@@ -241,6 +241,7 @@ def main():
     enable_addon()
     build_scene()
     path = os.path.join(args.out, "figure_and_bar.blend")
+    bpy.context.preferences.filepaths.save_version = 0  # no figure_and_bar.blend1 backup beside it
     bpy.ops.wm.save_as_mainfile(filepath=path, compress=True)
     print(f"make_samples.py: wrote {path} ({os.path.getsize(path) / 1e6:.1f} MB)")
 
