@@ -1,7 +1,7 @@
 # ARAP-GS: drag-based As-Rigid-As-Possible editing of 3D Gaussian Splatting scenes.
 #
-# Builds the C++ engine in native/ and the Python extension module
-# arap_gs._core, which is placed inside the add-on package addon/arap_gs/ so that
+# Builds the C++ engine in native/ and the Python extension modules arap_gs._core,
+# _image and _refine, which are placed inside the add-on package addon/arap_gs/ so that
 # the same folder serves plain Python (PYTHONPATH=addon) and Blender.
 cmake_minimum_required(VERSION 3.18)
 project(arap_gs VERSION 0.1.0 LANGUAGES CXX)

@@ -1,4 +1,6 @@
-# The C++ engine: one static library per area, one Python module on top.
+# The C++ engine: one static library per area, three Python modules on top: arap_gs._core
+# (scenes, deformation, rendering, cameras, metrics), arap_gs._image (OpenImageIO) and
+# arap_gs._refine (libtorch), so that each heavy dependency loads only where it is used.
 # Dependencies point down only: bindings -> areas -> core. Third-party headers
 # stay inside the .cpp files of the area that needs them.
 

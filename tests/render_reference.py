@@ -81,7 +81,7 @@ def rotation_matrices(q):
 
 
 def sh_colour(d, dirs, degree):
-    """(N,3) colour + 0.5 before the clamp, straight from the formulas in formats.md."""
+    """(N,3) colour + 0.5 before the clamp, straight from the standard 3DGS SH formulas."""
     m = (d["sh_degree"] + 1) ** 2 - 1
     rest = d["f_rest"].reshape(len(dirs), 3, m) if m else None
     x, y, z = dirs.T

@@ -9,12 +9,12 @@ from conftest import ROOT
 PROBE = """
 import sys
 sys.path.insert(0, {addon!r})
-import arap_gs, arap_gs.scene, arap_gs.refine
+import arap_gs, arap_gs.scene, arap_gs.refinement
 arap_gs.scene_from_arrays([[0, 0, 0]], [[0, 0, 0]], [0], [[0, 0, 0]], [[1, 0, 0, 0]])
 def torch_loaded():
     return any("libtorch" in line for line in open("/proc/self/maps"))
 print(torch_loaded())
-arap_gs.refine.load_prior("none")
+arap_gs.refinement.load_prior("none")
 print(torch_loaded())
 """
 

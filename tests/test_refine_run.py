@@ -201,3 +201,13 @@ def test_bad_inputs_are_clear_errors(edit):
         arap_gs.refine(deformed, original, [], prior="none")
     with pytest.raises(ValueError, match="images: given without cameras"):
         arap_gs.refine(deformed, original, None, images=[], prior="none")
+
+
+def test_a_thread_count_for_refinement_does_not_outlive_it(edit):
+    original, deformed, cams = edit
+    renderer = arap_gs.Renderer()
+    renderer.render(original, cams[0])
+    everything = renderer.stats["threads"]
+    arap_gs.refine(deformed, original, cams, iterations=2, prior="none", threads=1)
+    renderer.render(original, cams[0])  # threads=0: all of them, as before the refinement
+    assert renderer.stats["threads"] == everything

@@ -11,7 +11,7 @@ import importlib
 import sys
 
 # Commands in the order `--help` lists them.
-COMMANDS = ["info", "deform", "cameras", "metrics", "refine"]
+COMMANDS = ["info", "deform", "render", "refine", "cameras", "metrics"]
 
 
 def build_parser():

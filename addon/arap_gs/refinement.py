@@ -64,8 +64,8 @@ def moved_mask(deformed, original, threshold=None):
     """(N,) bool: the Gaussians whose centre moved by more than ``threshold`` (scene units;
     default 1e-3 x the diagonal of the original scene's bounding box), as :func:`refine` selects them."""
     _check_pair(deformed, original)
-    if threshold is None:
-        m = original.means
+    if threshold is None or threshold < 0:  # negative: the default, as refine() reads it
+        m = original.means.astype(np.float64)  # double throughout, as the engine selects them
         threshold = 1e-3 * float(np.linalg.norm(m.max(axis=0) - m.min(axis=0))) if len(m) else 0.0
     return np.linalg.norm(deformed.means.astype(np.float64) - original.means, axis=1) > float(threshold)
 
@@ -135,15 +135,19 @@ def refine(deformed, original, cameras=None, images=None, *, orbit=24, size=256,
         raise ValueError(f"prior: expected a spec string or a loaded prior, got {type(prior).__name__}")
     t_prior = time.perf_counter()
     cameras, gt = _supervision(deformed, original, cameras, images, orbit, size, up, settings.get("move_threshold"))
-    if out is None:
-        out = deformed.copy()
-    elif not isinstance(out, core().Scene):
-        raise ValueError(f"out: expected an arap_gs.Scene, got {type(out).__name__}")
-    elif out is not deformed:
+    if out is not None:
+        if not isinstance(out, core().Scene):
+            raise ValueError(f"out: expected an arap_gs.Scene, got {type(out).__name__}")
         _check_pair(out, deformed, "out")
-        _copy_scene(deformed, out)
+    # The engine refines a copy, so that an error part-way (a failing prior, say) leaves `out`
+    # (which may be `deformed` itself) as it was; the result is copied in once the run is done.
+    work = deformed.copy()
     t_inputs = time.perf_counter()
-    report = refine_core().refine(out, original, cameras, gt, prior, settings, progress, bool(keep_images))
+    report = refine_core().refine(work, original, cameras, gt, prior, settings, progress, bool(keep_images))
+    if out is None:
+        out = work
+    else:
+        _copy_scene(work, out)
     report["seconds"]["load_prior"] = t_prior - t0
     report["seconds"]["inputs"] = t_inputs - t_prior
     report["parameters"] = {k: v for k, v in settings.items()}

@@ -236,6 +236,18 @@ int set_refine_threads(int requested) {
   return n;
 }
 
+namespace {
+
+// torch::set_num_threads also sets the calling thread's OpenMP team size, which the renderer and
+// the deformer use when asked for "all threads"; a refinement with its own thread count must not
+// leave that behind.
+struct ThreadCountRestore {
+  int threads = torch::get_num_threads();
+  ~ThreadCountRestore() { torch::set_num_threads(threads); }
+};
+
+}  // namespace
+
 RefineReport refine_appearance(GaussianScene& scene, const GaussianScene& original, const std::vector<Camera>& cameras,
                                const std::vector<Image>& images, const ImagePrior& prior,
                                const RefineSettings& settings, const RefineProgressFn& progress,
@@ -247,6 +259,7 @@ RefineReport refine_appearance(GaussianScene& scene, const GaussianScene& origin
   report.prior = prior.describe();
   report.gaussians = scene.count;
   report.views = int(cameras.size());
+  const ThreadCountRestore restore_threads;
   report.threads = set_refine_threads(settings.threads);
   report.iterations_planned = planned_iterations(settings, scene.count);
   report.move_threshold = settings.move_threshold >= 0 ? settings.move_threshold : default_move_threshold(original);

@@ -1,6 +1,6 @@
 // View-dependent colour from spherical harmonics, degree 0..3, and its derivatives.
 //
-// Basis order and signs are those of the standard 3DGS renderer (formats.md): basis[0] = C0,
+// Basis order and signs are those of the standard 3DGS renderer (docs/conventions.md): basis[0] = C0,
 // basis[1..3] = -C1 y, C1 z, -C1 x, then bands 2 and 3. The colour of channel c is
 //   sum_k basis_k(d) coef(c, k) + 0.5, clamped at 0,
 // with d the unit direction from the camera centre to the Gaussian, coef(c, 0) = f_dc[c] and

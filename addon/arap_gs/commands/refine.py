@@ -6,7 +6,6 @@ image prior (paper, section 3.3; docs/refinement.md). Supervision comes from a d
 ``--orbit`` cameras around the edit. Nothing is written unless the whole run succeeds.
 """
 
-import json
 import math
 import os
 import sys
@@ -55,7 +54,7 @@ def add_parser(sub):
     opt.add_argument("--eval-every", metavar="K", type=int, default=0, help="also measure PSNRs every K iterations")
     opt.add_argument("--seed", type=int, default=0)
     opt.add_argument("--threads", type=int, default=0, help="0: OMP_NUM_THREADS or all available CPUs")
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     return p
 
 
@@ -94,21 +93,16 @@ def _db(value):
     return "n/a" if value is None else f"{value:.2f} dB"
 
 
-def _write_json(data, path):
-    tmp = f"{path}.tmp{os.getpid()}"
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(_json_ready(data), f, indent=1, allow_nan=False)
-    os.replace(tmp, path)
-
-
 def run(args):
     from ..refinement import load_prior, refine
     from ..scene import load_ply, save_ply
+    from ._util import check_output_path, write_json
 
     t0 = time.perf_counter()
     for path in (args.output, args.report):
         if path:
             _check_output_folder(path)
+            check_output_path(path, args.deformed, args.original)
     if args.images and not args.cameras:
         raise ValueError("--images needs --cameras (the dataset's camera file)")
     deformed = load_ply(args.deformed)
@@ -124,7 +118,7 @@ def run(args):
     t_load = time.perf_counter()
     refined, report = refine(
         deformed, original, cameras=args.cameras, images=args.images, orbit=args.orbit, size=args.size,
-        up=_floats(args.up, 3, "up"), prior=prior, iterations=args.iterations, out=deformed, seed=args.seed,
+        up=_floats(args.up, 3, "up"), prior=prior, iterations=args.iterations, seed=args.seed,
         progress=_progress_printer(args.quiet), **settings)
     t_refine = time.perf_counter()
     save_ply(refined, args.output)
@@ -133,7 +127,7 @@ def run(args):
     report["inputs"] = {"deformed": args.deformed, "original": args.original, "cameras": args.cameras,
                         "images": args.images, "output": args.output}
     if args.report:
-        _write_json(report, args.report)
+        write_json(args.report, _json_ready(report))
     first, last = report["evaluations"][0], report["evaluations"][-1]
     if not args.quiet:
         print(f"refine: {report['optimised_gaussians']} Gaussians refined in {report['iterations_run']} iterations; "
