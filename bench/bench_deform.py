@@ -65,17 +65,24 @@ def time_full_deform(scene, recipe, repeats):
             "nodes": last["nodes"], "factor_nonzeros": last["factor_nonzeros"]}
 
 
+# Peak resident memory from /proc/self/status VmHWM: it belongs to the address space, which a fresh
+# interpreter starts anew (getrusage's ru_maxrss would carry over the benchmark process's own peak,
+# which Linux keeps across fork and exec).
 PEAK_MEMORY_CODE = r"""
-import json, resource, sys
+import json, sys
 sys.path.insert(0, {addon!r})
 import numpy as np, arap_gs
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+def high_water():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) * 1024
+base = high_water()
 scene = arap_gs.load_ply({path!r})
-after_load = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+after_load = high_water()
 d = arap_gs.Deformer(scene, json.loads({recipe!r}))
 d.solve()
 d.apply(scene)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+peak = high_water()
 print(json.dumps({{"scene_bytes": scene.memory_bytes, "baseline_rss": base, "rss_after_load": after_load,
                   "peak_rss": peak}}))
 """

@@ -44,6 +44,7 @@ def main():
     ap.add_argument("--prior", default="esrgan")
     ap.add_argument("--size", type=int, default=256, help="training view size")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--prior-resolution", default="full", choices=("full", "reduced"))
     ap.add_argument("--image", default=os.path.join(ROOT, "docs", "images", "refine_before_after.png"))
     ap.add_argument("--out-json", default=os.path.join(ROOT, "bench", "results", "refine_figure.json"))
     args = ap.parse_args()
@@ -53,7 +54,7 @@ def main():
     cams = arap_gs.orbit_around_edit(deformed, original, count=VIEWS, size=args.size, up=UP)
     t0 = time.perf_counter()
     refined, report = arap_gs.refine(deformed, original, cams, prior=args.prior, iterations=args.iterations,
-                                     threads=args.threads)
+                                     threads=args.threads, prior_resolution=args.prior_resolution)
     wall = time.perf_counter() - t0
     print(f"refined {report['optimised_gaussians']} Gaussians in {wall:.0f} s", file=sys.stderr)
 
@@ -70,6 +71,7 @@ def main():
 
     evaluations = report["evaluations"]
     result = {"scene": "shared/data/donut/donut.ply", "recipe": STRETCH, "prior": args.prior,
+              "prior_resolution": args.prior_resolution,
               "iterations": report["iterations_run"], "views": VIEWS, "size": args.size,
               "optimised_gaussians": report["optimised_gaussians"], "wall_s": wall,
               "psnr_masked_before": evaluations[0]["psnr_masked"], "psnr_masked_after": evaluations[-1]["psnr_masked"],

@@ -77,7 +77,7 @@ def test_dataset_refinement_reads_cameras_and_images(plys, tmp_path):
     (["--prior", "esrgan:medium"], {"ARAPGS_MODEL_CACHE": "/nonexistent"}, "model not found"),
     (["--prior", "torchscript:{bad}"], {}, "cannot be loaded as a TorchScript module"),
     (["--prior", "command:exit 5 {in} {out}"], {}, "exited with status 5"),
-    (["--prior", "command:cp {in}/*.png {out}/", "--prior-scale", "2"], {}, "expected 48x48x3"),
+    (["--prior", "command:cp {in}/*.png {out}/", "--prior-scale", "2"], {}, "for a 48x48 input; expected 96x96x3"),
     (["--prior", "command:no {in} placeholder"], {}, "must contain both {in} and {out}"),
     (["--images", "{tmp}"], {}, "--images needs --cameras"),
     (["--iterations", "0"], {}, "iterations: expected a positive integer"),

@@ -70,6 +70,30 @@ def test_merged_supervision_is_gt_outside_the_mask_and_the_prior_inside(edit, tm
             assert m[alpha > 0.05].all()
 
 
+@pytest.mark.parametrize("resolution", ["full", "reduced"])
+def test_the_prior_enhances_the_render_at_the_chosen_resolution(edit, tmp_path, resolution):
+    # A nearest-neighbour x2 "prior": at full resolution its output averaged back is the render
+    # itself; at reduced resolution it is the half-size render blown up.
+    original, deformed, cams = edit
+    module = _torchscript(tmp_path, "nearest", "return F.interpolate(x, scale_factor=2.0, mode='nearest')")
+    _, report = arap_gs.refine(deformed, original, cams, iterations=1, prior=f"torchscript:{module}",
+                               prior_resolution=resolution, keep_images=True, threads=1)
+    for view in report["images"]:
+        cam, m = view["camera"], view["mask"]
+        if resolution == "full":
+            expected = np.clip(arap_gs.render(deformed, cam)["rgb"], 0, 1)
+        else:
+            half = arap_gs.render(deformed, cam, width=cam.width // 2, height=cam.height // 2)["rgb"]
+            expected = np.repeat(np.repeat(np.clip(half, 0, 1), 2, axis=0), 2, axis=1)
+        np.testing.assert_allclose(view["supervision"][m], expected[m], atol=1e-6)
+
+
+def test_prior_resolution_is_checked(edit):
+    original, deformed, cams = edit
+    with pytest.raises(ValueError, match="prior_resolution: must be 'full' or 'reduced', got 'half'"):
+        arap_gs.refine(deformed, original, cams, iterations=1, prior="none", prior_resolution="half")
+
+
 def test_paper_literal_start_supervises_with_gt_until_a_view_is_updated(edit):
     original, deformed, cams = edit
     _, report = arap_gs.refine(deformed, original, cams, iterations=9, prior="none", initial_update=False,
@@ -171,7 +195,7 @@ def _unchanged_after(call, out):
     (dict(prior="command:true {in} {out}"), "wrote no view_000.png"),
     (dict(prior="command:cp {in}/view_000.png {in}/view_001.png {out}/"), "wrote no view_002.png"),
     (dict(prior="command:cp {in}/*.png {out}/", prior_scale=2),
-     r"returned a 32x32x3 image for a 32x32 input; expected 64x64x3"),
+     r"returned a 64x64x3 image for a 64x64 input; expected 128x128x3"),
     (dict(iterations=0), "iterations: expected a positive integer"),
     (dict(update_every=0), "update_every: must be >= 1"),
     (dict(lr_opacity=-1.0), "lr_opacity: must be >= 0"),

@@ -61,16 +61,33 @@ Image render_clamped(const SplatSource* sources, int count, const Camera& camera
 
 }  // namespace
 
+Image area_downsample(const Image& image, int s) {
+  if (s == 1) return image;
+  const int w = image.width / s, h = image.height / s, c = image.channels;
+  Image out(w, h, c);
+  const float norm = 1.f / float(s * s);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < c; ++k) {
+        float sum = 0;
+        for (int dy = 0; dy < s; ++dy)
+          for (int dx = 0; dx < s; ++dx) sum += image.data[(size_t(y * s + dy) * image.width + x * s + dx) * c + k];
+        out.data[(size_t(y) * w + x) * c + k] = sum * norm;
+      }
+  return out;
+}
+
 void update_supervision(const std::vector<int>& views, std::vector<RefineView>& all, const SplatSource* sources,
                         int source_count, const ImagePrior& prior, const RenderOptions& options, int context,
-                        RenderWorkspace& ws) {
+                        bool full_resolution, RenderWorkspace& ws) {
   const int s = prior.scale();
+  const int render_scale = full_resolution ? 1 : s;  // view pixels per rendered pixel
   std::vector<Image> renders;
   std::vector<PixelRect> rects;
   for (int v : views) {
-    const Camera low = downscaled_camera(all[v].camera, s);
-    rects.push_back(low_rect(all[v].rect, low, s, context));
-    renders.push_back(render_clamped(sources, source_count, low, options, rects.back(), ws));
+    const Camera camera = downscaled_camera(all[v].camera, render_scale);
+    rects.push_back(low_rect(all[v].rect, camera, render_scale, context));
+    renders.push_back(render_clamped(sources, source_count, camera, options, rects.back(), ws));
   }
   const std::vector<Image> enhanced = prior.enhance(renders);
   if (enhanced.size() != renders.size())
@@ -79,7 +96,14 @@ void update_supervision(const std::vector<int>& views, std::vector<RefineView>& 
   for (size_t i = 0; i < views.size(); ++i) {
     check_enhanced(renders[i], enhanced[i], s, prior.describe());
     RefineView& view = all[views[i]];
-    merge_supervision(view.supervision, view.gt, view.mask, enhanced[i], s * rects[i].x0, s * rects[i].y0, view.rect);
+    Image averaged;
+    const Image* sr = &enhanced[i];
+    if (render_scale != s) {
+      averaged = area_downsample(enhanced[i], s);
+      sr = &averaged;
+    }
+    merge_supervision(view.supervision, view.gt, view.mask, *sr, render_scale * rects[i].x0,
+                      render_scale * rects[i].y0, view.rect);
   }
 }
 

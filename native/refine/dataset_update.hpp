@@ -45,11 +45,16 @@ class ViewCycle {
 // low-resolution pixel covers the s x s block of full-resolution pixels it enhances into.
 Camera downscaled_camera(const Camera& camera, int s);
 
-// Renders `sources` for each of `views` at 1/prior.scale() of its resolution over its rect (plus
-// `context` pixels at that resolution), enhances the renders in one prior call and merges the
-// results into each view's supervision. `options` gives background, SH degree and threads.
+// Renders `sources` for each of `views` over its rect (plus `context` pixels at the render's
+// resolution), enhances the renders in one prior call and merges the results into each view's
+// supervision. With `full_resolution` the render is at the view's resolution and the prior's
+// s-times output is area-averaged back to it; otherwise the render is at 1/s of the view's
+// resolution (s = prior.scale()). `options` gives background, SH degree and threads.
 void update_supervision(const std::vector<int>& views, std::vector<RefineView>& all, const SplatSource* sources,
                         int source_count, const ImagePrior& prior, const RenderOptions& options, int context,
-                        RenderWorkspace& ws);
+                        bool full_resolution, RenderWorkspace& ws);
+
+// The mean of each s x s block of `image` (whose size is a multiple of s).
+Image area_downsample(const Image& image, int s);
 
 }  // namespace arapgs

@@ -133,7 +133,8 @@ void update_views(RefineState& st, const GaussianScene& scene, const std::vector
                   RefineReport& report) {
   StageTimer t{report, "dataset_update"};
   const CurrentSources src(scene, st);
-  update_supervision(views, st.views, src.s, 2, prior, st.options, st.settings.context, st.ws);
+  update_supervision(views, st.views, src.s, 2, prior, st.options, st.settings.context,
+                     st.settings.prior_full_resolution, st.ws);
   report.updates += int(views.size());
 }
 

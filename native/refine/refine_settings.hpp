@@ -21,6 +21,12 @@ struct RefineSettings {
   float mask_alpha = 0.05f;    // a pixel is in M where the moved Gaussians' alpha exceeds this ...
   int mask_dilation = -1;      // ... dilated by this many pixels; < 0: max(2, round(0.015 x max(W, H)))
   int context = 8;             // pixels of context around the mask rect given to the prior (at its input size)
+  // What the prior enhances. true ("full"): the render at the view's resolution, whose s-times
+  // enhancement is area-averaged back to that resolution; false ("reduced", the paper's reading
+  // of a super-resolution prior): the render at 1/s of it, enhanced to the view's resolution. A
+  // reduced render loses the detail the prior cannot restore, and the dataset update feeds each
+  // enhancement back into the next render, so that loss compounds over a run.
+  bool prior_full_resolution = true;
 
   double lambda_dssim = 0.2;   // loss = (1 - l) L1 + l (1 - SSIM)
   // Adam learning rates of the 3DGS reference (position: x scene extent, decaying exponentially

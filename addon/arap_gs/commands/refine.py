@@ -44,6 +44,9 @@ def add_parser(sub):
                      help="esrgan[:slim|medium|thick|PATH], torchscript:PATH, command:TEMPLATE or none (esrgan)")
     opt.add_argument("--prior-scale", metavar="K", type=int, default=1,
                      help="command priors: output size / input size (1)")
+    opt.add_argument("--prior-resolution", choices=("full", "reduced"), default="full",
+                     help="the prior enhances the render at the view's resolution (output averaged back; "
+                          "default) or at 1/scale of it")
     opt.add_argument("--iterations", metavar="K", type=int, help="default: 800-2000 by scene size")
     opt.add_argument("--update-every", metavar="T", type=int, default=10, help="iterations between updates (10)")
     opt.add_argument("--views-per-update", metavar="N", type=int, default=1, help="views per update (1)")
@@ -110,7 +113,7 @@ def run(args):
     prior = load_prior(args.prior, command_scale=args.prior_scale)
     settings = dict(update_every=args.update_every, views_per_update=args.views_per_update,
                     background=_floats(args.background, 3, "background"), eval_every=args.eval_every,
-                    threads=args.threads)
+                    threads=args.threads, prior_resolution=args.prior_resolution)
     if args.move_threshold is not None:
         settings["move_threshold"] = args.move_threshold
     if args.mask_dilation is not None:

@@ -21,7 +21,7 @@ void take(const py::dict& d, const char* key, T& field) {
 
 RefineSettings settings_from_dict(const py::dict& d) {
   static const char* known[] = {"iterations", "update_every", "views_per_update", "initial_update", "move_threshold",
-                                "mask_alpha", "mask_dilation", "context", "lambda_dssim", "lr_position_init",
+                                "mask_alpha", "mask_dilation", "context", "prior_resolution", "lambda_dssim", "lr_position_init",
                                 "lr_position_final", "lr_f_dc", "lr_f_rest", "lr_opacity", "lr_scaling",
                                 "lr_rotation", "scene_extent", "seed", "background", "eval_every", "threads"};
   for (auto item : d) {
@@ -38,6 +38,12 @@ RefineSettings settings_from_dict(const py::dict& d) {
   take(d, "mask_alpha", s.mask_alpha);
   take(d, "mask_dilation", s.mask_dilation);
   take(d, "context", s.context);
+  if (d.contains("prior_resolution")) {
+    const std::string mode = py::str(d["prior_resolution"]);
+    if (mode != "full" && mode != "reduced")
+      throw InputError("prior_resolution: must be 'full' or 'reduced', got '" + mode + "'");
+    s.prior_full_resolution = mode == "full";
+  }
   take(d, "lambda_dssim", s.lambda_dssim);
   take(d, "lr_position_init", s.lr_position_init);
   take(d, "lr_position_final", s.lr_position_final);
