@@ -64,18 +64,26 @@ GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> 
   b.gaussians = std::move(gaussians);
   const int64_t m = static_cast<int64_t>(b.gaussians.size());
   const int q = std::min(b.k + 1, n_nodes);
-  Array<float> xyz(static_cast<size_t>(m) * 3);
-#pragma omp parallel for schedule(static)
-  for (int64_t l = 0; l < m; ++l) std::memcpy(&xyz[3 * l], &scene.means[3 * b.gaussians[l]], 3 * sizeof(float));
-  Array<int32_t> idx(static_cast<size_t>(m) * q);
-  Array<float> d2(idx.size());
-  if (m > 0) node_index.query(xyz.data(), m, q, idx.data(), d2.data());
   b.nodes.resize(static_cast<size_t>(m) * b.k);
   b.weights.resize(b.nodes.size());
+  // Queried in chunks so that the query buffers stay small next to the scene (peak memory); a
+  // chunk is large enough for the Morton-ordered queries inside it to stay cache-friendly.
+  const int64_t chunk = std::min<int64_t>(m, 1 << 16);
+  Array<float> xyz(static_cast<size_t>(chunk) * 3);
+  Array<int32_t> idx(static_cast<size_t>(chunk) * q);
+  Array<float> d2(idx.size());
+  for (int64_t c0 = 0; c0 < m; c0 += chunk) {
+    const int64_t n = std::min(chunk, m - c0);
 #pragma omp parallel for schedule(static)
-  for (int64_t l = 0; l < m; ++l) {
-    for (int j = 0; j < b.k; ++j) b.nodes[l * b.k + j] = idx[l * q + j];
-    node_weights(&d2[l * q], q, b.k, mode, temperature, &b.weights[l * b.k]);
+    for (int64_t l = 0; l < n; ++l)
+      std::memcpy(&xyz[3 * l], &scene.means[3 * b.gaussians[c0 + l]], 3 * sizeof(float));
+    node_index.query(xyz.data(), n, q, idx.data(), d2.data());
+#pragma omp parallel for schedule(static)
+    for (int64_t l = 0; l < n; ++l) {
+      const int64_t g = c0 + l;
+      for (int j = 0; j < b.k; ++j) b.nodes[g * b.k + j] = idx[l * q + j];
+      node_weights(&d2[l * q], q, b.k, mode, temperature, &b.weights[g * b.k]);
+    }
   }
   return b;
 }

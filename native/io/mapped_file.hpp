@@ -16,6 +16,11 @@ class MappedFile {
   const char* data() const { return data_; }
   size_t size() const { return size_; }
 
+  // Drops the whole pages inside [begin, begin + bytes) from this process's resident memory
+  // (they are read again from the file if touched later). A reader that has decoded a range
+  // calls this so that the file's pages and the decoded scene are not resident together.
+  static void release(const char* begin, size_t bytes);
+
  private:
   const char* data_ = nullptr;
   size_t size_ = 0;

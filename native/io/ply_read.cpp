@@ -185,8 +185,9 @@ void check_binary_size(const PlyElementDecl& v, size_t available, const std::str
 }
 
 // Rows are decoded in blocks that fit in cache: every property of a block,
-// then the next block, so the file is streamed once. Returns whether any
-// standard value may be non-finite.
+// then the next block, so the file is streamed once; a decoded block's pages
+// are released from the map, so the peak is the scene plus a few blocks rather
+// than the scene plus the file. Returns whether any standard value may be non-finite.
 bool decode_binary(const char* rows, const PlyElementDecl& v, const std::vector<ColumnBinding>& cols,
                    bool swap) {
   const size_t row_bytes = v.row_bytes();
@@ -197,6 +198,7 @@ bool decode_binary(const char* rows, const PlyElementDecl& v, const std::vector<
   for (int64_t b = 0; b < nblocks; ++b) {
     const int64_t i0 = b * block, i1 = std::min(v.count, i0 + block);
     for (const auto& c : cols) suspicious |= decode_rows(rows, row_bytes, i0, i1, c, swap) ? 1 : 0;
+    MappedFile::release(rows + size_t(i0) * row_bytes, size_t(i1 - i0) * row_bytes);
   }
   return suspicious != 0;
 }
