@@ -5,8 +5,11 @@ the render and its backward, numpy in between, the scene's moved rows copied in 
     python3 bench/refine_python_peer.py CONFIG.json      (prints one JSON line)
 
 CONFIG: original, deformed (PLY paths), size, views, up, iterations, threads, rects (per view).
-Same views, rects, loss (0.8 L1 + 0.2 (1 - SSIM), the 3DGS SSIM with a 2D 11x11 window) and Adam
-learning rates as arap_gs.refine; no dataset update (it compares the training step).
+Same views, rects and loss (0.8 L1 + 0.2 (1 - SSIM), the 3DGS SSIM with a 2D 11x11 window) as
+arap_gs.refine, and its initial Adam learning rates for means, log-scales, rotations, opacity and
+f_dc. It differs from it in that it has no dataset update, no decay of the position learning rate
+and no f_rest group (the SH bands stay fixed), which make its step cheaper, and in that it renders
+every Gaussian over the rect rather than the culled set, which makes it dearer.
 """
 
 import json

@@ -235,3 +235,30 @@ def test_a_thread_count_for_refinement_does_not_outlive_it(edit):
     arap_gs.refine(deformed, original, cams, iterations=2, prior="none", threads=1)
     renderer.render(original, cams[0])  # threads=0: all of them, as before the refinement
     assert renderer.stats["threads"] == everything
+
+
+def test_ctrl_c_stops_a_run_without_a_progress_callback(tmp_path):
+    import signal
+    import subprocess
+    import time
+
+    script = tmp_path / "long_run.py"
+    script.write_text(
+        f"import sys\nsys.path[:0] = [{os.path.dirname(os.path.dirname(arap_gs.__file__))!r}, "
+        f"{os.path.dirname(__file__)!r}]\n"
+        "import arap_gs\nfrom refine_scenes import object_on_ground, orbit, stretched\n"
+        "o = object_on_ground(); d = stretched(o); cams = orbit(d, o, count=4, size=48)\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    arap_gs.refine(d, o, cams, iterations=1000000, prior='none', threads=1)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n")
+    proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "started"
+        time.sleep(1.5)  # inside the run
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert out.strip() == "interrupted"

@@ -51,8 +51,9 @@ struct KerasModel {
 
 // Reads model.json and the weight shards it lists (same folder). Throws
 // InputError naming the file for a missing or truncated shard, an unsupported
-// layer or configuration, a non-float32 weight, or a graph that is not a chain
-// of single-call layers ending at one output.
+// layer or configuration, a non-float32 weight, or a graph that is not a directed
+// acyclic graph of single-call layers (chains, Add and Concatenate joins) ending at
+// one output.
 KerasModel read_keras_model(const std::string& model_json_path);
 
 }  // namespace arapgs

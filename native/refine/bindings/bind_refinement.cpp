@@ -111,9 +111,15 @@ py::list views_to_list(const std::vector<RefineView>& views) {
 }
 
 // Wraps a Python callable(iteration, iterations, loss, seconds_left) -> bool; pending signals
-// (Ctrl-C) are raised from it, which stops the run with the scene unchanged.
+// (Ctrl-C) are raised from it, which stops the run with the scene unchanged. Without a callable
+// the signals are still checked after every iteration.
 RefineProgressFn progress_from(const py::object& callback) {
-  if (callback.is_none()) return {};
+  if (callback.is_none())
+    return [](const RefineProgress&) {
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      return false;
+    };
   return [callback](const RefineProgress& p) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
