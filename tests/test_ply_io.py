@@ -1,6 +1,5 @@
 """PLY reading and writing: real files, round trips, layouts, and every bad-input case."""
 
-import os
 
 import numpy as np
 import pytest

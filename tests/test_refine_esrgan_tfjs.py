@@ -8,7 +8,6 @@ loader but the files. Tolerance: 1e-3 on the 0..255 scale, raw prediction and fi
 """
 
 import json
-import pathlib
 import shutil
 import subprocess
 

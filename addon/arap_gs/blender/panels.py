@@ -32,6 +32,19 @@ def active_splat(context):
     return None
 
 
+class SplatSubpanel:
+    """Where the sidebar's subpanels live, and when they show: an active splat object."""
+
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "ARAP-GS"
+    bl_parent_id = "ARAPGS_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return active_splat(context) is not None
+
+
 class ARAPGS_PT_main(bpy.types.Panel):
     bl_idname = "ARAPGS_PT_main"
     bl_label = "ARAP-GS"
@@ -58,17 +71,9 @@ class ARAPGS_PT_main(bpy.types.Panel):
         row.prop(s, "splat_size", text="Size")
 
 
-class ARAPGS_PT_handles(bpy.types.Panel):
+class ARAPGS_PT_handles(SplatSubpanel, bpy.types.Panel):
     bl_idname = "ARAPGS_PT_handles"
     bl_label = "Handles"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "ARAP-GS"
-    bl_parent_id = "ARAPGS_PT_main"
-
-    @classmethod
-    def poll(cls, context):
-        return active_splat(context) is not None
 
     def draw(self, context):
         layout = self.layout
@@ -98,17 +103,9 @@ class ARAPGS_PT_handles(bpy.types.Panel):
         row.operator("arap_gs.set_handle_rest", text="Set Rest", icon="CHECKMARK")
 
 
-class ARAPGS_PT_edit(bpy.types.Panel):
+class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
     bl_idname = "ARAPGS_PT_edit"
     bl_label = "Deform"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "ARAP-GS"
-    bl_parent_id = "ARAPGS_PT_main"
-
-    @classmethod
-    def poll(cls, context):
-        return active_splat(context) is not None
 
     def draw(self, context):
         layout = self.layout

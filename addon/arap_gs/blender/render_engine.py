@@ -12,7 +12,6 @@ scene-linear, so with the Standard view transform the saved image equals the
 """
 
 import bpy
-import numpy as np
 
 from .. import native
 from .adapter import render_view

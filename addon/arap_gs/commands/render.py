@@ -7,21 +7,10 @@ rasterizer (docs/rendering.md). Images are written through a temporary name and 
 """
 
 import json
-import math
 import os
 import sys
 
 import numpy as np
-
-
-def _floats(text, count, name):
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        values = []
-    if len(values) != count or not all(math.isfinite(v) for v in values):
-        raise ValueError(f"--{name}: expected {count} comma-separated numbers, got {text!r}")
-    return values
 
 
 def add_parser(sub):
@@ -76,7 +65,7 @@ def run(args):
     from ..images import image_io_error, write_image
     from ..rendering import Renderer
     from ..scene import load_ply
-    from ._util import StageProgress, check_output_path
+    from ._util import StageProgress, check_output_path, parse_floats
 
     reason = image_io_error()
     if reason:
@@ -89,7 +78,7 @@ def run(args):
         value = getattr(args, name)
         if value is not None and value <= 0:
             raise ValueError(f"--{name}: expected a positive number of pixels, got {value}")
-    background = _floats(args.background, 3, "background")
+    background = parse_floats(args.background, 3, "background")
     check_output_path(args.output, args.scene)
 
     progress = StageProgress(args.quiet)
@@ -103,7 +92,7 @@ def run(args):
         # Square views unless told otherwise; one of --width/--height alone gives both.
         width = args.width or args.height or 512
         height = args.height or width
-        cameras = orbit_views(scene, args.orbit, width, height, _floats(args.up, 3, "up"), args.elevation,
+        cameras = orbit_views(scene, args.orbit, width, height, parse_floats(args.up, 3, "up"), args.elevation,
                               args.fov)
         paths = numbered_paths(args.output, len(cameras))
         size = {}
