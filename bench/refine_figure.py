@@ -62,10 +62,13 @@ def main():
     renders = [np.clip(arap_gs.render(s, view, background=(1, 1, 1))["rgb"], 0, 1)
                for s in (original, deformed, refined)]
     h, w = renders[0].shape[:2]
-    crop = (slice(h // 4, h // 4 + h // 2), slice(w // 2, w // 2 + w // 2))
-    close = [r[crop] for r in renders]
+    # Close-ups (2x) of the same half-size window in each, centred on the deformed object.
+    ys, xs = np.nonzero(arap_gs.render(deformed, view)["alpha"] > 0.5)
+    cy = int(np.clip(ys.mean(), h // 4, h - h // 4)) if len(ys) else h // 2
+    cx = int(np.clip(xs.mean(), w // 4, w - w // 4)) if len(xs) else w // 2
+    crop = (slice(cy - h // 4, cy - h // 4 + h // 2), slice(cx - w // 4, cx - w // 4 + w // 2))
     top = panel(renders)
-    bottom = panel([np.repeat(np.repeat(c, 2, axis=0), 2, axis=1)[:h, :w] for c in close])
+    bottom = panel([np.repeat(np.repeat(r[crop], 2, axis=0), 2, axis=1) for r in renders])
     figure = np.concatenate([top, np.ones((4, top.shape[1], 3), np.float32), bottom], axis=0)
     arap_gs.write_image(figure, args.image)
 
