@@ -1,13 +1,9 @@
 """Camera loaders on the real snowmiku capture: the same 97 poses stored as a
 COLMAP text model, a NeRF transforms.json and a full-resolution 3DGS cameras.json.
 
-The shared fixture's sparse_8/0/images.txt stores, for every image, the
-conjugate quaternion (the camera-to-world rotation) with the right tvec: its
-rotations are exactly the transposes of the other two files', and the SfM points
-agree with the other two (test_fixture_images_txt_rotations_are_transposed,
-test_sfm_point_colours_match_their_images). The loader tests therefore read a
-corrected copy of the text model (qvec conjugated, nothing else changed) and a
-binary model converted from it.
+The text model is read as shipped (sparse_8/0, COLMAP's world-to-camera
+quaternions); the binary model is converted from it by an independent writer
+(colmap_files.py), so the binary reader is checked against the text reader.
 """
 
 import pathlib
@@ -17,7 +13,7 @@ import numpy as np
 import pytest
 
 import arap_gs
-from colmap_files import read_text_model, text_model_to_binary, write_text_model
+from colmap_files import read_text_model, text_model_to_binary
 from conftest import data_file
 
 
@@ -27,32 +23,25 @@ def snow():
 
 
 @pytest.fixture(scope="module")
-def corrected_text(snow, tmp_path_factory):
-    model = read_text_model(snow / "sparse_8" / "0")
-    for image in model["images"]:
-        w, x, y, z = image["qvec"]
-        image["qvec"] = [w, -x, -y, -z]
-    folder = tmp_path_factory.mktemp("snow_text") / "sparse" / "0"
-    write_text_model(folder, model)
-    return folder
+def text_model(snow):
+    return snow / "sparse_8" / "0"
 
 
 @pytest.fixture(scope="module")
-def corrected_binary(corrected_text, tmp_path_factory):
+def binary_model(text_model, tmp_path_factory):
     folder = tmp_path_factory.mktemp("snow_bin") / "sparse" / "0"
-    text_model_to_binary(corrected_text, folder)
+    text_model_to_binary(text_model, folder)
     return folder
 
 
 @pytest.fixture(scope="module")
-def loaded(snow, corrected_text, corrected_binary):
+def loaded(snow, text_model, binary_model):
     images = snow / "input_8"
     return {
-        "text": arap_gs.load_cameras(corrected_text, images_dir=images),
-        "binary": arap_gs.load_cameras(corrected_binary, images_dir=images),
+        "text": arap_gs.load_cameras(text_model, images_dir=images),
+        "binary": arap_gs.load_cameras(binary_model, images_dir=images),
         "nerf": arap_gs.load_cameras(snow / "transforms_input_8.json"),
         "3dgs": arap_gs.load_cameras(snow / "cameras_fullres_3dgs.json"),
-        "raw_text": arap_gs.load_cameras(snow / "sparse_8" / "0", images_dir=images),
     }
 
 
@@ -118,16 +107,8 @@ def test_full_resolution_cameras_differ_by_focal_scale_8_and_a_centred_crop(load
     assert full.cy * small.height / full.height == pytest.approx(small.cy, abs=1e-9)
 
 
-def test_fixture_images_txt_rotations_are_transposed(loaded):
-    """Documents the fixture defect the corrected copy works around."""
-    raw, _ = loaded["raw_text"]
-    for a, b in zip(raw, loaded["nerf"][0]):
-        np.testing.assert_allclose(a.R_wc, b.R_wc.T, rtol=0, atol=1e-9)
-        np.testing.assert_allclose(a.t_wc, b.t_wc, rtol=0, atol=1e-9)
-
-
-def test_binary_model_reads_like_the_text_model(corrected_text, corrected_binary):
-    t, b = arap_gs.read_colmap(corrected_text), arap_gs.read_colmap(corrected_binary)
+def test_binary_model_reads_like_the_text_model(text_model, binary_model):
+    t, b = arap_gs.read_colmap(text_model), arap_gs.read_colmap(binary_model)
     assert (t["binary"], b["binary"]) == (False, True)
     assert t["cameras"] == b["cameras"]
     for x, y in zip(t["images"], b["images"]):
@@ -176,9 +157,12 @@ def colour_agreement(cameras, photos, sfm, k1):
 def test_sfm_point_colours_match_their_images(loaded, photos, sfm, k1):
     agree = colour_agreement(loaded["text"][0], photos, sfm, k1)
     assert agree > 0.8
-    # Controls: the fixture's raw images.txt rotations, and transforms.json read
+    # Controls: the conjugate quaternions (each rotation transposed, the usual
+    # mistake with COLMAP's world-to-camera convention), and transforms.json read
     # without the OpenGL -> OpenCV axis flip, agree no better than chance.
-    raw = colour_agreement(loaded["raw_text"][0], photos, sfm, k1)
+    transposed = [arap_gs.Camera(c.width, c.height, c.fx, c.fy, c.cx, c.cy, np.asarray(c.R_wc).T, c.t_wc)
+                  for c in loaded["text"][0]]
+    raw = colour_agreement(transposed, photos, sfm, k1)
     unflipped = []
     for cam in loaded["nerf"][0]:
         c = arap_gs.Camera(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy,
@@ -200,9 +184,9 @@ def test_distortion_is_reported_with_its_size(loaded, k1):
     assert loaded["3dgs"][1]["warnings"] == []
 
 
-def test_images_are_found_and_checked(snow, corrected_text, tmp_path):
+def test_images_are_found_and_checked(snow, text_model, tmp_path):
     images = snow / "input_8"
-    cameras, info = arap_gs.load_cameras(corrected_text, images_dir=images, require_images=True)
+    cameras, info = arap_gs.load_cameras(text_model, images_dir=images, require_images=True)
     assert all(pathlib.Path(p).is_file() for p in info["image_paths"])
     assert [pathlib.Path(p).name for p in info["image_paths"]] == [c.name for c in cameras]
     # One image missing.
@@ -211,9 +195,9 @@ def test_images_are_found_and_checked(snow, corrected_text, tmp_path):
     for p in sorted(images.iterdir())[1:]:
         (partial / p.name).symlink_to(p)
     with pytest.raises(ValueError, match=r"1 of 97 images not found in .*images \(20240212_003919\.jpg\)"):
-        arap_gs.load_cameras(corrected_text, images_dir=partial, require_images=True)
+        arap_gs.load_cameras(text_model, images_dir=partial, require_images=True)
     # Without require_images the gap is reported as an empty path.
-    _, info = arap_gs.load_cameras(corrected_text, images_dir=partial)
+    _, info = arap_gs.load_cameras(text_model, images_dir=partial)
     assert info["image_paths"][0] == "" and all(info["image_paths"][1:])
 
 

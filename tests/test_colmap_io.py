@@ -16,13 +16,8 @@ NOISE_PX = 0.2
 
 
 def snow_model():
-    """The snowmiku text model with the fixture's conjugated quaternions put
-    right (see test_cameras_snowmiku.py)."""
-    model = read_text_model(data_file("snowmiku/sparse_8/0"))
-    for image in model["images"]:
-        w, x, y, z = image["qvec"]
-        image["qvec"] = [w, -x, -y, -z]
-    return model
+    """The snowmiku text model as shipped (COLMAP's world-to-camera quaternions)."""
+    return read_text_model(data_file("snowmiku/sparse_8/0"))
 
 
 def project_with_k1(camera, xyz, k1):
