@@ -18,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   arapgs::py_bind::bind_camera_io(m);
   arapgs::py_bind::bind_metrics(m);
   arapgs::py_bind::bind_render(m);
+  arapgs::py_bind::bind_blender_splats(m);
 }
