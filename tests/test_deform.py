@@ -215,6 +215,28 @@ def test_a_resolve_with_moved_handles_reuses_the_factorisation():
     assert np.abs(out.means - scene.means).max() > 0.1
 
 
+@pytest.mark.parametrize("interpolation", ["rigid", "affine", "paper"])
+def test_apply_parts_write_what_they_say(interpolation):
+    """'positions' writes means; 'pose' means, rotations and log-scales as 'all' does, SH untouched."""
+    scene = bar_scene(3000)
+    recipe = dict(bend_recipe(scene, degrees=40.0), interpolation=interpolation)
+    d = arap_gs.Deformer(scene, recipe)
+    d.solve()
+    full, pose, positions = scene.copy(), scene.copy(), scene.copy()
+    d.apply(full)
+    d.apply(pose, part="pose")
+    d.apply(positions, part="positions")
+    for field in ("means", "rotations", "log_scales"):
+        np.testing.assert_array_equal(getattr(pose, field), getattr(full, field), err_msg=field)
+    np.testing.assert_array_equal(pose.f_rest, scene.f_rest)
+    assert np.abs(full.f_rest - scene.f_rest).max() > 1e-3  # the bend does rotate the SH
+    np.testing.assert_array_equal(positions.means, full.means)
+    for field in ("rotations", "log_scales", "f_rest"):
+        np.testing.assert_array_equal(getattr(positions, field), getattr(scene, field), err_msg=field)
+    with pytest.raises(ValueError, match="part must be 'all', 'pose' or 'positions'"):
+        d.apply(full, part="colours")
+
+
 def test_affine_mode_stretches_covariances_rigid_mode_keeps_sizes():
     scene = bar_scene(4000, length=2.0)
     recipe = {"nodes": 1500, "handles": [

@@ -95,13 +95,15 @@ class Deformer:
         self.last_solve = json.loads(self._native.solve(handles_json))
         return self.last_solve
 
-    def apply(self, out, positions_only=False):
+    def apply(self, out, part="all", positions_only=False):
         """Writes the deformed means, rotations, log-scales and SH into ``out`` (a Scene like the rest scene).
 
-        Gaussians outside the region get the rest values; f_dc, opacity, normals and extras are
-        not touched, so ``out`` normally starts as ``scene.copy()``.
+        ``part``: "all"; "pose" (means, rotations and log-scales; SH left as they are: a
+        live preview's cheaper step); or "positions" (means only; ``positions_only=True``
+        says the same). Gaussians outside the region get the rest values; f_dc, opacity,
+        normals and extras are not touched, so ``out`` normally starts as ``scene.copy()``.
         """
-        self._native.apply(out, bool(positions_only))
+        self._native.apply(out, "positions" if positions_only else part)
 
     def report(self):
         """Everything measured so far: parameters, timings, energies, counts, warnings."""

@@ -154,11 +154,16 @@ void bind_deformer(py::module_& m) {
            },
            py::arg("handles_json") = py::none())
       .def("apply",
-           [](Deformer& d, GaussianScene& out, bool positions_only) {
+           [](Deformer& d, GaussianScene& out, const std::string& part) {
+             const ApplyPart p = part == "all"         ? ApplyPart::All
+                                 : part == "pose"      ? ApplyPart::Pose
+                                 : part == "positions" ? ApplyPart::Positions
+                                                       : throw InputError("apply: part must be 'all', 'pose' or "
+                                                                          "'positions', got '" + part + "'");
              py::gil_scoped_release release;
-             d.apply(out, positions_only);
+             d.apply(out, p);
            },
-           py::arg("out"), py::arg("positions_only") = false)
+           py::arg("out"), py::arg("part") = "all")
       .def("report", &Deformer::report)
       .def_property_readonly("node_indices", [](const Deformer& d) {
         return py::array_t<int64_t>(py::ssize_t(d.node_indices().size()), d.node_indices().data());

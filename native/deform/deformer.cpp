@@ -213,7 +213,7 @@ std::string Deformer::solve(const std::vector<Handle>& handles) {
   return solve_report.dump();
 }
 
-void Deformer::apply(GaussianScene& out, bool positions_only) {
+void Deformer::apply(GaussianScene& out, ApplyPart part) {
   if (out.count != rest_->count || out.sh_degree != rest_->sh_degree)
     throw InputError("apply: output scene has " + std::to_string(out.count) + " Gaussians of SH degree " +
                      std::to_string(out.sh_degree) + ", the rest scene " + std::to_string(rest_->count) +
@@ -230,17 +230,19 @@ void Deformer::apply(GaussianScene& out, bool positions_only) {
     for (int64_t g = 0; g < rest_->count; ++g) {
       if (in_region[g]) continue;
       std::memcpy(&out.means[3 * g], &rest_->means[3 * g], 3 * sizeof(float));
-      if (positions_only) continue;
+      if (part == ApplyPart::Positions) continue;
       std::memcpy(&out.rotations[4 * g], &rest_->rotations[4 * g], 4 * sizeof(float));
       std::memcpy(&out.log_scales[3 * g], &rest_->log_scales[3 * g], 3 * sizeof(float));
-      if (m) std::memcpy(&out.f_rest[size_t(g) * m], &rest_->f_rest[size_t(g) * m], m * sizeof(float));
+      if (m && part == ApplyPart::All) std::memcpy(&out.f_rest[size_t(g) * m], &rest_->f_rest[size_t(g) * m], m * sizeof(float));
     }
   }
-  interpolate_gaussians(binding_, motions_, recipe_.interpolation, *rest_, out, positions_only,
-                        positions_only ? nullptr : displacement_.data());
+  const bool full = part == ApplyPart::All;
+  interpolate_gaussians(binding_, motions_, recipe_.interpolation, *rest_, out, part,
+                        full ? displacement_.data() : nullptr);
   json& r = report_->data;
-  r["timings_s"][positions_only ? "interpolation_positions" : "interpolation"] = t.seconds();
-  if (!positions_only) {
+  static const char* const kTiming[] = {"interpolation_positions", "interpolation_pose", "interpolation"};
+  r["timings_s"][kTiming[static_cast<int>(part)]] = t.seconds();
+  if (full) {
     const double threshold = moved_threshold_;
     int64_t moved = 0;
     double max_d = 0;

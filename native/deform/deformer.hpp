@@ -35,8 +35,8 @@ class Deformer {
   // Writes means, rotations, log_scales and f_rest of every Gaussian into `out`
   // (same count and SH degree as the rest scene; may be the rest scene itself,
   // for a one-shot edit): deformed inside the region, the rest values outside.
-  // f_dc, opacity, normals and extras are not touched. positions_only: means only.
-  void apply(GaussianScene& out, bool positions_only);
+  // f_dc, opacity, normals and extras are not touched; `part` says what is written.
+  void apply(GaussianScene& out, ApplyPart part = ApplyPart::All);
 
   // Everything measured so far (parameters, timings, energies, counts, warnings), as JSON.
   std::string report() const;

@@ -89,9 +89,9 @@ GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> 
 }
 
 void interpolate_gaussians(const GaussianBinding& b, const std::vector<NodeMotion>& nodes, InterpolationMode mode,
-                           const GaussianScene& rest, GaussianScene& out, bool positions_only, float* displacement) {
+                           const GaussianScene& rest, GaussianScene& out, ApplyPart part, float* displacement) {
   const int k = b.k;
-  const int per_channel = rest.sh_rest_per_channel();
+  const int per_channel = part == ApplyPart::All ? rest.sh_rest_per_channel() : 0;  // Pose: SH untouched
   const int64_t m = static_cast<int64_t>(b.gaussians.size());
 #pragma omp parallel for schedule(static)
   for (int64_t l = 0; l < m; ++l) {
@@ -118,7 +118,7 @@ void interpolate_gaussians(const GaussianBinding& b, const std::vector<NodeMotio
     mo[0] = static_cast<float>(p_new.x());
     mo[1] = static_cast<float>(p_new.y());
     mo[2] = static_cast<float>(p_new.z());
-    if (positions_only) continue;
+    if (part == ApplyPart::Positions) continue;
 
     const Eigen::Quaterniond q_blend = blend_quaternions(nodes, idx, w, k);
     float q_in[4], ls_in[3];

@@ -25,6 +25,10 @@ class KnnIndex;
 
 enum class InterpolationMode { Paper, Rigid, Affine };
 
+// What an apply writes: the means only; the pose (means, rotations, log-scales; SH left as
+// they are, for live previews); or the pose and the rotated SH.
+enum class ApplyPart { Positions, Pose, All };
+
 // A node's motion after a solve.
 struct NodeMotion {
   Eigen::Vector3d rest = Eigen::Vector3d::Zero();
@@ -46,11 +50,10 @@ struct GaussianBinding {
 GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> gaussians, const KnnIndex& node_index,
                                const Vec3List& node_rest, int k, InterpolationMode mode, double temperature);
 
-// Writes the moved Gaussians of `binding` into `out` (which may be `rest`
-// itself); `displacement` (scene count, optional) receives |p' - p|. With
-// positions_only, only means are written.
+// Writes `part` of the moved Gaussians of `binding` into `out` (which may be `rest`
+// itself); `displacement` (scene count, optional) receives |p' - p|.
 void interpolate_gaussians(const GaussianBinding& binding, const std::vector<NodeMotion>& nodes,
-                           InterpolationMode mode, const GaussianScene& rest, GaussianScene& out, bool positions_only,
+                           InterpolationMode mode, const GaussianScene& rest, GaussianScene& out, ApplyPart part,
                            float* displacement);
 
 }  // namespace arapgs
