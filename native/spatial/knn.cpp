@@ -20,6 +20,12 @@ struct PointCloud {
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const { return false; }
 };
+// nanoflann 1.5 renamed SearchParams (Debian 12 ships 1.4.2, Debian 13 ships 1.7.1).
+#if NANOFLANN_VERSION >= 0x150
+using SearchParameters = nanoflann::SearchParameters;
+#else
+using SearchParameters = nanoflann::SearchParams;
+#endif
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointCloud>, PointCloud, 3,
                                                  uint32_t>;
 }  // namespace
@@ -54,7 +60,7 @@ void KnnIndex::query(const float* queries, int64_t m, int k, int32_t* indices, f
       const int64_t q = order[o];
       nanoflann::KNNResultSet<float, uint32_t> result(static_cast<size_t>(k));
       result.init(idx.data(), d2.data());
-      tree.findNeighbors(result, queries + 3 * q, nanoflann::SearchParams());
+      tree.findNeighbors(result, queries + 3 * q, SearchParameters());
       for (int j = 0; j < k; ++j) {
         indices[q * k + j] = static_cast<int32_t>(idx[j]);
         dist2[q * k + j] = d2[j];
