@@ -64,7 +64,10 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
     if means.ndim != 2 or means.shape[1] != 3:
         raise ValueError(f"means: expected an array of shape (N, 3), got {means.shape}")
     n = means.shape[0]
-    rest_width = 0 if f_rest is None else np.asarray(f_rest).reshape(n, -1).shape[1]
+    if f_rest is not None:
+        f_rest = np.asarray(f_rest, dtype=np.float32)
+    # (N, 3M), or a flat array of N * 3M values; an empty scene keeps its (0, 3M) width.
+    rest_width = 0 if f_rest is None else f_rest.shape[1] if f_rest.ndim == 2 else (f_rest.size // n if n else 0)
     degrees = {0: 0, 9: 1, 24: 2, 45: 3}
     if rest_width not in degrees:
         raise ValueError(f"f_rest: expected 0, 9, 24 or 45 columns, got {rest_width}")
@@ -75,7 +78,7 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
     scene.log_scales = log_scales
     scene.rotations = rotations
     if rest_width:
-        scene.f_rest = np.asarray(f_rest, dtype=np.float32).reshape(n, rest_width)
+        scene.f_rest = f_rest.reshape(n, rest_width)
     if normals is not None:
         scene.normals = normals
     return scene

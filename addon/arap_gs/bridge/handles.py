@@ -48,10 +48,19 @@ def matrix_to_quaternion(R):
 
 
 def polar(linear):
-    """(R, P) with linear = R @ P, R a rotation, P symmetric positive semi-definite."""
+    """(R, P) with linear = R @ P, R a rotation, P symmetric positive semi-definite.
+
+    A mirror (det < 0) has no such R and is refused. A flattened matrix (a zero
+    singular value) has one: the direction of the zero singular value is turned so
+    that det R = +1, which leaves R @ P unchanged.
+    """
+    linear = np.asarray(linear, dtype=np.float64)
     U, sigma, Vt = np.linalg.svd(linear)
+    flat = sigma[-1] <= 1e-12 * max(sigma[0], 1e-300)
     if np.linalg.det(U @ Vt) < 0:
-        raise ValueError("a handle is mirrored (negative scale); ARAP handles cannot mirror")
+        if not flat:
+            raise ValueError("a handle is mirrored (negative scale); ARAP handles cannot mirror")
+        U[:, -1] = -U[:, -1]
     return U @ Vt, Vt.T @ np.diag(sigma) @ Vt
 
 
