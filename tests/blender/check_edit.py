@@ -7,6 +7,7 @@ import bpy
 import numpy as np
 import pytest
 from mathutils import Euler, Matrix, Vector
+from splat_data import column, positions, select_points
 
 FRUIT = "fruit_drops/fruit_drops_minimal.ply"
 PLAYBOT = "playbot/playbot_lod4.ply"
@@ -17,19 +18,6 @@ def import_splat(path, axis="Y_DOWN"):
     obj = bpy.context.active_object
     obj.arap_gs.nodes = 1500  # small scenes: a fast, still well-connected graph
     return obj
-
-
-def positions(obj):
-    n = len(obj.data.vertices)
-    co = np.empty(3 * n, dtype=np.float32)
-    obj.data.vertices.foreach_get("co", co)
-    return co.reshape(n, 3)
-
-
-def column(obj, name):
-    values = np.empty(len(obj.data.vertices), dtype=np.float32)
-    obj.data.attributes[name].data.foreach_get("value", values)
-    return values
 
 
 def world(obj, local_point):
@@ -171,7 +159,7 @@ def test_selected_points_handle_covers_the_selection(fresh, data):
     chosen = np.argsort(p[:, 0])[:50]
     selection = np.zeros(len(p), dtype=bool)
     selection[chosen] = True
-    obj.data.vertices.foreach_set("select", selection)
+    select_points(obj, selection)
     bpy.context.view_layer.objects.active = obj
     bpy.ops.object.mode_set(mode="EDIT")
     assert bpy.ops.arap_gs.add_handle(kind="DRAG", at="SELECTED") == {"FINISHED"}
@@ -185,7 +173,7 @@ def test_selected_points_handle_covers_the_selection(fresh, data):
 
 def test_selected_points_without_selection_is_an_error(fresh, data):
     obj = import_splat(data(FRUIT))
-    obj.data.vertices.foreach_set("select", np.zeros(len(obj.data.vertices), dtype=bool))
+    select_points(obj, np.zeros(len(positions(obj)), dtype=bool))
     with pytest.raises(RuntimeError, match="are selected"):
         bpy.ops.arap_gs.add_handle(kind="DRAG", at="SELECTED")
 
@@ -205,10 +193,9 @@ def test_live_mode_follows_the_handle_and_finishes_with_a_full_update(fresh, dat
     assert live.tick(now=t + 0.01) == {obj.name: "live"}
     # The engine's own sequence: a coarse Deformer (the live preferences) solves the moves.
     from arap_gs.blender import api
-    from arap_gs.blender.adapter import edit
     recipe = api.recipe(obj)
     scene = addon.load_ply(source)
-    coarse = addon.Deformer(scene, edit.live_recipe(recipe, edit.LIVE_NODES, edit.LIVE_ITERATIONS))
+    coarse = addon.Deformer(scene, live.live_recipe(recipe, live.LIVE_NODES, live.LIVE_ITERATIONS))
     coarse.solve(recipe["handles"])
     expected_live = scene.copy()
     coarse.apply(expected_live, positions_only=True)

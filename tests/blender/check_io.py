@@ -5,6 +5,8 @@ import numpy as np
 import pytest
 from mathutils import Quaternion
 
+import splat_data as sd
+
 STANDARD_FILES = ["fruit_drops/fruit_drops_minimal.ply", "playbot/playbot_lod4.ply", "playbot/playbot_lod5.ply",
                   "donut/donut.ply", "lod_tiles/lod4_tile_0.ply", "lod_tiles/lod5_tile_0.ply"]
 
@@ -24,48 +26,77 @@ def test_unedited_round_trip_is_byte_identical(fresh, data, tmp_path, relative):
     assert out.read_bytes() == source.read_bytes()
 
 
-def test_every_property_is_an_attribute(fresh, data, addon):
+def expected_column(scene, name):
+    """A PLY property's values in a scene, by its PLY name."""
+    if name.startswith("f_rest_"):
+        return scene.f_rest[:, int(name[7:])]
+    field = {"f": "f_dc", "o": "opacity", "s": "log_scales", "r": "rotations", "n": "normals"}.get(name[0])
+    if field is None or name == "transform":
+        return scene.extra(name)
+    index = {"nx": 0, "ny": 1, "nz": 2}.get(name, int(name[-1]) if name[-1].isdigit() else None)
+    array = getattr(scene, field)
+    return array if index is None else array[:, index]
+
+
+def test_every_property_is_stored_exactly(fresh, data, addon):
+    """Every PLY property is kept bit for bit: mesh attributes, or native splats' exact columns."""
     source = data("fruit_drops/fruit_drops_minimal.ply")
     scene = addon.load_ply(source)
     obj = import_file(source, axis="NONE")
-    mesh = obj.data
-    n = scene.count
-    assert len(mesh.vertices) == n
-    co = np.empty(3 * n, dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
-    np.testing.assert_array_equal(co.reshape(n, 3), scene.means)
+    assert sd.count(obj) == scene.count
+    np.testing.assert_array_equal(sd.positions(obj), scene.means)
     names = [p[0] for p in scene.source_layout["properties"] if p[0] not in ("x", "y", "z")]
     assert "transform" in names and len(names) == 3 + 3 + 45 + 1 + 3 + 4 + 1
     for name in names:
-        attr = mesh.attributes[name]
-        assert (attr.data_type, attr.domain) == ("FLOAT", "POINT")
-        values = np.empty(n, dtype=np.float32)
-        attr.data.foreach_get("value", values)
-        if name == "transform":
-            expected = scene.extra("transform")
-        elif name.startswith("f_rest_"):
-            expected = scene.f_rest[:, int(name[7:])]
-        else:
-            field = {"f": "f_dc", "o": "opacity", "s": "log_scales", "r": "rotations", "n": "normals"}[name[0]]
-            index = {"nx": 0, "ny": 1, "nz": 2}.get(name, int(name[-1]) if name[-1].isdigit() else None)
-            array = getattr(scene, field)
-            expected = array if index is None else array[:, index]
-        np.testing.assert_array_equal(values, expected, err_msg=name)
+        np.testing.assert_array_equal(sd.column(obj, name), expected_column(scene, name), err_msg=name)
+    if not sd.is_native(obj):
+        for name in names:
+            attr = obj.data.attributes[name]
+            assert (attr.data_type, attr.domain) == ("FLOAT", "POINT")
+
+
+def test_native_builtins_follow_blenders_conventions(fresh, data, addon):
+    """What Blender 5.3 draws: unit quaternions, linear scales, sigmoid opacity, raw SH (numpy here)."""
+    from arap_gs.blender import compat
+
+    source = data("fruit_drops/fruit_drops_minimal.ply")
+    obj = import_file(source, axis="NONE")
+    assert sd.is_native(obj) == compat.has_native_splats()
+    if not sd.is_native(obj):
+        assert obj.type == "MESH" and obj.modifiers.get("ARAP-GS Display") is not None
+        return
+    scene = addon.load_ply(source)
+    assert obj.modifiers.get("ARAP-GS Display") is None and len(obj.data.materials) == 0
+    q = scene.rotations.astype(np.float64)
+    np.testing.assert_allclose(sd.attribute(obj, "rotation"), q / np.linalg.norm(q, axis=1, keepdims=True),
+                               atol=1e-7)
+    np.testing.assert_allclose(sd.attribute(obj, "scale"), np.exp(scene.log_scales.astype(np.float64)), rtol=1e-6)
+    base = sd.attribute(obj, "radiance:base")
+    np.testing.assert_array_equal(base[:, :3], scene.f_dc)
+    np.testing.assert_allclose(base[:, 3], 1 / (1 + np.exp(-scene.opacity.astype(np.float64))), atol=1e-7)
+    m = scene.f_rest.shape[1] // 3
+    assert sd.sh_count(obj) == m == 15
+    for k in range(m):
+        np.testing.assert_array_equal(sd.attribute(obj, f"radiance:sh_{k}"), scene.f_rest[:, [k, m + k, 2 * m + k]])
+    np.testing.assert_array_equal(sd.attribute(obj, "arapgs_normal"), scene.normals)
+    sd.builtins_agree_with_exact(obj)
 
 
 def test_display_rotation_matches_mathutils(fresh, data, addon):
+    """The orientation Blender shows is the file's quaternion (w, x, y, z), read by mathutils."""
+    from mathutils import Euler
+
     scene = addon.load_ply(data("playbot/playbot_lod5.ply"))
     obj = import_file(data("playbot/playbot_lod5.ply"))
     n = scene.count
-    euler = np.empty(3 * n, dtype=np.float32)
-    obj.data.attributes["arapgs_rotation"].data.foreach_get("vector", euler)
-    euler = euler.reshape(n, 3)
-    for i in range(0, n, 97):  # an independent reference: mathutils' own conversion
+    if sd.is_native(obj):
+        shown = [Quaternion([float(v) for v in q]).to_matrix() for q in sd.attribute(obj, "rotation")[::97]]
+    else:
+        euler = sd.attribute(obj, "arapgs_rotation", 3)
+        shown = [Euler([float(v) for v in e], "XYZ").to_matrix() for e in euler[::97]]
+    for i, m_got in zip(range(0, n, 97), shown):  # an independent reference: mathutils' own conversion
         q = Quaternion([float(v) for v in scene.rotations[i]]).normalized()
-        m_expected = np.array(q.to_matrix())
-        from mathutils import Euler
-        m_got = np.array(Euler([float(v) for v in euler[i]], "XYZ").to_matrix())
-        np.testing.assert_allclose(m_got, m_expected, atol=1e-5)
+        np.testing.assert_allclose(np.array(m_got), np.array(q.to_matrix()), atol=1e-5)
 
 
 def evaluated_splats(obj):
@@ -82,7 +113,12 @@ def evaluated_splats(obj):
 
 def test_display_modes_produce_one_splat_per_gaussian(fresh, data):
     obj = import_file(data("playbot/playbot_lod5.ply"))
-    n = len(obj.data.vertices)
+    n = sd.count(obj)
+    if sd.is_native(obj):  # Blender draws the object itself: no instances, the evaluated data is the splat
+        evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+        assert evaluated.type == "POINTCLOUD" and evaluated.data.type == "GAUSSIAN_SPLAT"
+        assert len(evaluated.data.points) == n and evaluated_splats(obj) == []
+        return
     obj.arap_gs.display_quality = False
     assert evaluated_splats(obj) == [("POINTCLOUD", n)]
     obj.arap_gs.display_quality = True
@@ -90,11 +126,18 @@ def test_display_modes_produce_one_splat_per_gaussian(fresh, data):
     assert len(drawn) == n and set(drawn) == {("MESH", 12)}  # one icosahedron per Gaussian
 
 
+def nudge_first_gaussian(obj):
+    if sd.is_native(obj):
+        obj.data.attributes["position"].data[0].vector.x += 1.0
+    else:
+        obj.data.vertices[0].co.x += 1.0
+
+
 def test_export_refuses_to_overwrite_its_source(fresh, copy_of):
     source = copy_of("lod_tiles/lod5_tile_0.ply")
     before = source.read_bytes()
     obj = import_file(source)
-    obj.data.vertices[0].co.x += 1.0
+    nudge_first_gaussian(obj)
     with pytest.raises(RuntimeError, match="imported from; choose another name"):
         bpy.ops.arap_gs.export_ply(filepath=str(source))
     assert source.read_bytes() == before

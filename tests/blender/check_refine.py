@@ -4,6 +4,7 @@ import bpy
 import numpy as np
 import pytest
 from mathutils import Vector
+from splat_data import positions
 
 SMALL = {"prior": "none", "iterations": 8, "size": 48, "orbit": 4}
 
@@ -11,10 +12,7 @@ SMALL = {"prior": "none", "iterations": 8, "size": 48, "orbit": 4}
 def deformed_playbot(data, api):
     obj = api.import_ply(data("playbot/playbot_lod5.ply"), axis="Y_DOWN")
     obj.arap_gs.nodes = 600
-    n = len(obj.data.vertices)
-    co = np.empty(3 * n, dtype=np.float32)
-    obj.data.vertices.foreach_get("co", co)
-    p = co.reshape(n, 3)
+    p = positions(obj)
     world = lambda q: tuple(obj.matrix_world @ Vector([float(v) for v in q]))  # noqa: E731
     api.add_handle(obj, "ANCHOR", location=world(p[np.argmax(p[:, 1])]), radius=0.4)
     drag = api.add_handle(obj, "DRAG", at="NEAREST", location=world(p[np.argmin(p[:, 1])]), radius=0.4)

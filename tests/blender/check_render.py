@@ -79,8 +79,13 @@ def setup_render(data, tmp_path, background=(0.2, 0.4, 0.1)):
     obj.location = (0.6, 0.0, 0.0)
     scene = bpy.context.scene
     scene.world = bpy.data.worlds.new("World")
-    scene.world.use_nodes = False
     scene.world.color = background
+    if scene.world.node_tree is not None:  # 5.x worlds always use their nodes (use_nodes is gone)
+        background_node = [n for n in scene.world.node_tree.nodes if n.type == "BACKGROUND"][0]
+        background_node.inputs["Color"].default_value = (*background, 1.0)
+        background_node.inputs["Strength"].default_value = 1.0
+    else:
+        scene.world.use_nodes = False
     scene.render.engine = "ARAPGS_SPLAT"
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 160, 120, 100
     scene.render.image_settings.file_format = "PNG"

@@ -1,12 +1,16 @@
 """The Blender side of ARAP-GS: the only package that imports ``bpy``.
 
-    compat.py       the Blender API differences (3.4 - 5.0)
-    adapter/        the only code touching Blender data (mesh <-> numpy <-> arap_gs.Scene)
-    properties.py   what the .blend stores (edit parameters, handle roles, preferences)
+    compat.py       the Blender API differences (3.4 - 5.3)
+    adapter/        the only code touching Blender data (splat data <-> numpy <-> arap_gs.Scene):
+                    native splat point clouds (5.3+) or meshes with a Geometry Nodes display
+    properties.py   what the .blend stores (edit parameters, handle roles)
+    preferences.py  the add-on preferences
     operators/      thin operators: properties -> settings -> api
     api.py          the scripting API (what the operators call)
-    panels.py       the sidebar panel "ARAP-GS"
-    live.py         live mode: depsgraph handler + timer
+    selection.py    which splat object the user acts on
+    ui_state.py     what the interface shows but the .blend does not keep
+    panels.py       the sidebar panel "ARAP-GS" (drawing only)
+    live.py         live mode: depsgraph handler, timer, the cached live solvers
     render_engine.py  the render engine "Gaussian Splat" (F12 with the native rasterizer)
 
 Classes are registered from one tuple, :data:`CLASSES`. Nothing here needs the
@@ -15,10 +19,10 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import live, panels, properties, render_engine
+from . import live, panels, preferences, properties, render_engine
 from .operators import edit, io_ply, refine
 
-CLASSES = (properties.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
+CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
            + render_engine.CLASSES)
 MENUS = io_ply.MENUS
 

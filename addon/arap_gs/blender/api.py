@@ -35,6 +35,9 @@ def _context():
 def import_ply(filepath, settings=None, collection=None, **options):
     """Imports a 3DGS PLY as a splat object, links it and makes it active.
 
+    In Blender 5.3+ the object is Blender's own splat point cloud; below, a mesh with the
+    add-on's display.
+
     ``options`` are :class:`arap_gs.bridge.settings.ImportSettings` fields
     (axis, quality, drop_nonfinite, standard_view). Returns the object.
     """
@@ -126,7 +129,7 @@ def _splat(obj):
 
 def default_radius(splat):
     from .adapter import handles as ah
-    from .properties import preferences
+    from .preferences import preferences
 
     prefs = preferences()
     fraction = prefs.handle_radius if prefs is not None else DEFAULT_RADIUS_FRACTION
@@ -221,16 +224,19 @@ def deform(splat, progress=None):
 
 def reset(splat):
     """Restores the splat's rest state (the handles stay where they are)."""
+    from . import live
     from .adapter import edit
 
-    return edit.reset(_splat(splat))
+    splat = _splat(splat)
+    live.drop(splat.name)
+    return edit.reset(splat)
 
 
 def live_update(splat, full=True):
     """One live-mode update from the handles' current poses (what the timer does)."""
-    from .adapter import edit
+    from . import live
 
-    return edit.live_step(_splat(splat), full=full)
+    return live.live_step(_splat(splat), full=full)
 
 
 # --- refinement ------------------------------------------------------------------------------
@@ -248,7 +254,7 @@ def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=Non
     size, orbit default to the add-on preferences.
     """
     from .adapter import refine_inputs as ri
-    from .properties import preferences
+    from .preferences import preferences
 
     splat = _splat(splat)
     prefs = preferences()
@@ -283,7 +289,6 @@ def refine(splat, cameras="ORBIT", progress=None, **settings):
     """
     from .. import Cancelled
     from ..bridge.refine_job import RefineJob
-    from .adapter import refine_inputs as ri
 
     splat = _splat(splat)
     args, options = refine_settings(splat, cameras, **settings)
@@ -294,5 +299,5 @@ def refine(splat, cameras="ORBIT", progress=None, **settings):
         raise job.error
     if state == "cancelled":
         raise Cancelled("refinement cancelled; the splat is unchanged")
-    ri.write_refined(splat, job.result)
+    so.write_refined(splat, job.result)
     return job.report

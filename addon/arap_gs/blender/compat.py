@@ -1,9 +1,9 @@
 """The Blender API differences this add-on meets, in one place.
 
-Tested on Debian's Blender 3.4.1; written for the official 4.2 LTS - 5.0 builds
-too (the same Python 3.11 ABI). Each function names the version where the API
-changed; the rest of the add-on calls these and never checks versions itself.
-Facts behind each entry: docs/blender.md ("Versions").
+Tested in Debian's Blender 3.4.1 and the official 4.2 LTS, 4.5 LTS, 5.0 and 5.3
+builds. Each function names the version where the API changed; the rest of the
+add-on calls these and never checks versions itself. Facts behind each entry:
+docs/blender.md ("Versions").
 """
 
 import bpy
@@ -36,12 +36,22 @@ def group_input_identifier(group, name):
     raise KeyError(f"node group {group.name!r} has no input {name!r}")
 
 
+def _modifier_inputs(modifier):
+    """5.3's ``modifier.properties.inputs`` (one struct per socket, with ``value``), or None.
+
+    Up to 5.0 the inputs are ID properties of the modifier (``modifier[identifier]``).
+    """
+    properties = getattr(modifier, "properties", None)
+    return getattr(properties, "inputs", None)
+
+
 def set_modifier_input(modifier, name, value):
-    modifier[group_input_identifier(modifier.node_group, name)] = value
-
-
-def get_modifier_input(modifier, name):
-    return modifier[group_input_identifier(modifier.node_group, name)]
+    identifier = group_input_identifier(modifier.node_group, name)
+    inputs = _modifier_inputs(modifier)
+    if inputs is not None:
+        getattr(inputs, identifier).value = value
+    else:
+        modifier[identifier] = value
 
 
 def mark_as_modifier(group):
@@ -121,9 +131,15 @@ def get_vertex_positions(mesh, out):
     return out
 
 
-def new_splat_container(name):
-    """Splats are meshes (vertices only): 3.4 cannot add points to a point cloud from Python."""
-    return bpy.data.meshes.new(name)
+def has_native_splats():
+    """Blender draws Gaussian splats itself: point clouds of type GAUSSIAN_SPLAT (5.3+).
+
+    Below 5.3 splats are meshes (3.4 cannot even add points to a point cloud from Python).
+    """
+    pointcloud = getattr(bpy.types, "PointCloud", None)
+    if pointcloud is None or "type" not in pointcloud.bl_rna.properties:
+        return False
+    return "GAUSSIAN_SPLAT" in pointcloud.bl_rna.properties["type"].enum_items.keys()
 
 
 def object_settings(obj, attribute):

@@ -3,35 +3,129 @@
 A ``depsgraph_update_post`` handler only records which splat objects had a
 handle moved (it sees transform updates; it never solves). A timer then does
 the work on the main thread: every ``live_interval`` seconds it re-solves the
-node positions with a cached coarse Deformer (the preferences' live nodes and
-iterations; the factorisation is reused while the handles' kind, centre and
-radius stay the same) and writes positions only; once no handle has moved for
-``settle_delay`` seconds (the handle was released) the edit is solved with its
-own parameters, as Deform does, and every deformed attribute (positions,
-rotations, scales, SH) and the display attributes are written.
+node positions with a cached coarse Deformer (:class:`LiveSolver`: the
+preferences' live nodes and iterations; the factorisation is reused while the
+handles' kind, centre and radius stay the same) and writes positions only;
+once no handle has moved for ``settle_delay`` seconds (the handle was released)
+the edit is solved with its own parameters, as Deform does, and every deformed
+attribute (positions, rotations, scales, SH) is written.
 
 Timers never run in background mode: tests call :func:`record_updates` (or
 ``view_layer.update()``, which runs the handler) and :func:`tick` directly.
 """
 
+import json
 import time
 
 import bpy
 from bpy.app.handlers import persistent
 
-from . import properties
 from .adapter import edit
+from .adapter import splat_object as so
+from .preferences import preferences
 
-# splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve}
-_pending = {}
+LIVE_NODES, LIVE_ITERATIONS = 4096, 4
 _DEFAULT_INTERVAL, _DEFAULT_SETTLE = 0.05, 0.3
 
 
+def live_recipe(recipe, live_nodes, live_iterations):
+    """The recipe a live preview solves: at most ``live_nodes`` nodes and ``live_iterations`` iterations."""
+    coarse = dict(recipe)
+    coarse["nodes"] = min(int(recipe["nodes"]), int(live_nodes))
+    coarse["iterations"] = min(int(recipe["iterations"]), int(live_iterations))
+    return coarse
+
+
+class LiveSolver:
+    """The live Deformer kept between handle moves, valid for one edit token and parameter set.
+
+    While a handle moves, a coarse Deformer (the live preferences' nodes and
+    iterations) re-solves the node positions, keeping its factorisation while
+    the handles' kinds, centres and radii stay the same. On release the edit is
+    solved afresh with its own parameters from the same rest scene: an engine
+    solve continues from the previous one (warm start), and after a drag that
+    history would make the result differ from Deform's; a fresh solve gives
+    exactly what Deform gives.
+    """
+
+    def __init__(self, obj, recipe, live_nodes, live_iterations):
+        from .. import Deformer
+
+        self.parameters = (edit.edit_parameters(obj), edit.region(obj), live_nodes, live_iterations)
+        self.rest = edit.rest_scene(obj)
+        self.token = so.settings(obj).edit_token  # after rest_scene, which may make a new one
+        self.recipe = recipe
+        self.live = Deformer(self.rest, live_recipe(recipe, live_nodes, live_iterations))
+        self.out = self.rest.copy()
+
+    def matches(self, obj, live_nodes, live_iterations):
+        return (self.token == so.settings(obj).edit_token
+                and self.parameters == (edit.edit_parameters(obj), edit.region(obj), live_nodes, live_iterations))
+
+    def step(self, obj, handles, full):
+        """Solves for ``handles``; writes positions (coarse solve) or, when ``full``, every attribute."""
+        from .. import Deformer
+
+        if full:
+            solver = Deformer(self.rest, dict(self.recipe, handles=handles))
+        else:
+            solver = self.live
+        solver.solve(handles)
+        solver.apply(self.out, part="all" if full else "positions")
+        so.write_deformed_scene(obj, self.out, positions_only=not full)
+        return solver
+
+
+# splat object name -> its LiveSolver
+_SOLVERS = {}
+# splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve}
+_pending = {}
+
+
+def _live_settings():
+    prefs = preferences()
+    if prefs is None:
+        return LIVE_NODES, LIVE_ITERATIONS
+    return prefs.live_nodes, prefs.live_iterations
+
+
 def _timings():
-    prefs = properties.preferences()
+    prefs = preferences()
     if prefs is None:
         return _DEFAULT_INTERVAL, _DEFAULT_SETTLE
     return prefs.live_interval, prefs.settle_delay
+
+
+def live_solver(obj):
+    """The cached live solver of ``obj`` and the handles now, rebuilt when the rest or the parameters changed."""
+    live_nodes, live_iterations = _live_settings()
+    solver = _SOLVERS.get(obj.name)
+    recipe, _ = edit.recipe_of(obj)
+    if solver is None or not solver.matches(obj, live_nodes, live_iterations):
+        solver = LiveSolver(obj, recipe, live_nodes, live_iterations)
+        _SOLVERS[obj.name] = solver
+    return solver, recipe["handles"]
+
+
+def live_step(obj, full=False):
+    """One live update of ``obj`` from its handles' current poses. Returns seconds taken."""
+    t0 = time.perf_counter()
+    solver, handles = live_solver(obj)
+    deformer = solver.step(obj, handles, full)
+    if full:
+        so.settings(obj).last_report = json.dumps(edit.summarise(deformer.report(), time.perf_counter() - t0, []))
+    return time.perf_counter() - t0
+
+
+def drop(obj_name=None):
+    """Forgets the cached solver of one object (or of all)."""
+    if obj_name is None:
+        _SOLVERS.clear()
+    else:
+        _SOLVERS.pop(obj_name, None)
+
+
+# --- the handler and the timer ---------------------------------------------------------------
 
 
 def _moved_splat(update):
@@ -42,7 +136,7 @@ def _moved_splat(update):
     if handle is None or not handle.is_handle or handle.splat is None:
         return None
     splat = handle.splat
-    return splat if splat.arap_gs.is_splat and splat.arap_gs.live else None
+    return splat if so.is_splat(splat) and so.settings(splat).live else None
 
 
 def record_updates(depsgraph, now=None):
@@ -70,16 +164,16 @@ def tick(now=None):
     done = {}
     for name, entry in list(_pending.items()):
         obj = bpy.data.objects.get(name)
-        if obj is None or not obj.arap_gs.live:
+        if obj is None or not so.is_splat(obj) or not so.settings(obj).live:
             _pending.pop(name, None)
             continue
         try:
             if now - entry["moved"] >= settle:
-                edit.live_step(obj, full=True)
+                live_step(obj, full=True)
                 _pending.pop(name, None)
                 done[name] = "full"
             elif now - entry["solved"] >= interval:
-                edit.live_step(obj, full=False)
+                live_step(obj, full=False)
                 entry["solved"] = now
                 done[name] = "live"
         except (ValueError, RuntimeError, ImportError) as exc:
@@ -100,7 +194,7 @@ def set_enabled(obj, enabled):
         _pending[obj.name] = {"moved": -1e9, "solved": -1.0}
     else:
         _pending.pop(obj.name, None)
-        edit.drop_live(obj.name)
+        drop(obj.name)
 
 
 def register():
@@ -116,4 +210,4 @@ def unregister():
     if bpy.app.timers.is_registered(_timer):
         bpy.app.timers.unregister(_timer)
     _pending.clear()
-    edit.drop_live()
+    drop()

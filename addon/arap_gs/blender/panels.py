@@ -9,6 +9,8 @@ import bpy
 from .. import native
 from .adapter import handles as ah
 from .adapter import splat_object as so
+from .selection import active_splat
+from .ui_state import REFINE_STATES
 
 
 def draw_native_missing(layout):
@@ -17,19 +19,6 @@ def draw_native_missing(layout):
     box.label(text="Native engine not loaded", icon="ERROR")
     for line in textwrap.wrap(native.native_error() or "", 38):
         box.label(text=line)
-
-
-def active_splat(context):
-    """The active splat object, or the splat of the active handle."""
-    obj = context.active_object
-    if obj is None:
-        return None
-    if so.is_splat(obj):
-        return obj
-    handle = getattr(obj, "arap_gs_handle", None)
-    if handle is not None and handle.is_handle and so.is_splat(handle.splat):
-        return handle.splat
-    return None
 
 
 class SplatSubpanel:
@@ -65,10 +54,13 @@ class ARAPGS_PT_main(bpy.types.Panel):
             return
         s = so.settings(obj)
         box = layout.box()
-        box.label(text=f"{obj.name}: {len(obj.data.vertices):,} Gaussians", icon="OUTLINER_OB_POINTCLOUD")
-        row = box.row(align=True)
-        row.prop(s, "display_quality", text="Quality", toggle=True)
-        row.prop(s, "splat_size", text="Size")
+        box.label(text=f"{obj.name}: {so.count(obj):,} Gaussians", icon="OUTLINER_OB_POINTCLOUD")
+        if so.is_native(obj):
+            box.label(text="Drawn by Blender (native splats)", icon="SHADING_RENDERED")
+        else:
+            row = box.row(align=True)
+            row.prop(s, "display_quality", text="Quality", toggle=True)
+            row.prop(s, "splat_size", text="Size")
 
 
 class ARAPGS_PT_handles(SplatSubpanel, bpy.types.Panel):
@@ -116,11 +108,9 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
-        from .operators.refine import STATES
-
         row = layout.row(align=True)
         row.enabled = so.has_rest_copies(splat)
-        running = STATES.get(splat.name) == "running"
+        running = REFINE_STATES.get(splat.name) == "running"
         row.operator("arap_gs.refine", text="Refining... (Esc)" if running else "Refine",
                      icon="SHADERFX").cameras = "ORBIT"
         row.operator("arap_gs.refine", text="", icon="CAMERA_DATA").cameras = "SCENE"

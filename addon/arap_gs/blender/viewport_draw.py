@@ -11,12 +11,12 @@ from gpu_extras.presets import draw_texture_2d
 
 from ..bridge import camera as bc
 from ..bridge import display as disp
-from . import properties
 from .adapter import render_view
+from .preferences import preferences
 
 
 def _scale():
-    prefs = properties.preferences()
+    prefs = preferences()
     return prefs.viewport_scale if prefs is not None else 0.5
 
 

@@ -19,6 +19,9 @@ import json
 
 import numpy as np
 
+# Attribute names the add-on keeps for itself: a PLY property may not use them.
+RESERVED_PREFIX = "arapgs_"
+
 # PLY type -> (Blender attribute data_type, storage dtype for foreach_set).
 _STORAGE = {
     "float": ("FLOAT", np.float32),

@@ -104,19 +104,14 @@ def to_local_point(splat, world_point):
 
 
 def selected_points(splat):
-    """(M, 3) local positions of the vertices selected in edit mode (or last edit-mode selection)."""
-    if splat.mode == "EDIT":
-        splat.update_from_editmode()
-    mesh = splat.data
-    n = len(mesh.vertices)
-    selected = np.zeros(n, dtype=bool)
-    mesh.vertices.foreach_get("select", selected)
-    return so.read_positions(mesh)[selected].astype(np.float64)
+    """(M, 3) local positions of the Gaussians selected in edit mode (or at the last edit-mode selection)."""
+    selected = so.selected(splat)
+    return so.read_positions(splat)[selected].astype(np.float64)
 
 
 def nearest_gaussian(splat, local_point):
     """Local position of the Gaussian centre nearest to ``local_point``."""
-    positions = so.read_positions(splat.data)
+    positions = so.read_positions(splat)
     if len(positions) == 0:
         raise ValueError(f"{splat.name!r} has no Gaussians")
     d2 = ((positions - np.asarray(local_point, dtype=np.float32)) ** 2).sum(axis=1)
@@ -125,7 +120,7 @@ def nearest_gaussian(splat, local_point):
 
 def splat_extent(splat):
     """Diagonal of the splat's bounding box in its local frame (for default radii)."""
-    positions = so.read_positions(splat.data)
+    positions = so.read_positions(splat)
     if len(positions) == 0:
         return 1.0
     return float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0))) or 1.0

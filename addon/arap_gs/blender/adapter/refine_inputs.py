@@ -8,7 +8,6 @@ scene cameras are converted with the object's placement (which must be rigid).
 import numpy as np
 
 from ...bridge import camera as bc
-from ...bridge import columns as cols
 from . import render_view
 from . import splat_object as so
 
@@ -45,15 +44,3 @@ def scene_cameras(scene, obj, size):
         raise ValueError(f"scene {scene.name!r} has no cameras: add some, or refine from an automatic orbit")
     return cameras
 
-
-def write_refined(obj, refined):
-    """Writes a refined scene (positions, SH, opacity, scales, rotations) into the current attributes."""
-    mesh = obj.data
-    columns = cols.scene_columns(refined)
-    so.compat.set_vertex_positions(mesh, np.ascontiguousarray(refined.means, dtype=np.float32))
-    for name, _ in so.record(obj)["properties"]:
-        slot = cols.column_slot(name)
-        if slot is not None and slot[0] != "normals":
-            so.write_attribute(mesh, name, "FLOAT", columns[name])
-    so.write_display_attributes(mesh, refined.f_dc, refined.opacity, refined.log_scales, refined.rotations)
-    mesh.update()

@@ -32,12 +32,12 @@ def blender_camera(scene, camera_object):
 def world_scene(obj, matrix_world=None, depsgraph=None):
     """A splat object's current Gaussians in world space (arap_gs.Scene).
 
-    With a depsgraph the Gaussians come from its evaluated copy of the mesh.
+    With a depsgraph the Gaussians come from its evaluated copy of the object's data.
     """
     from ... import transform_scene
 
-    mesh = depsgraph.id_eval_get(obj.data) if depsgraph is not None else None
-    scene = so.scene_from_object(obj, rest=False, keep_layout=False, mesh=mesh)
+    data = depsgraph.id_eval_get(obj.data) if depsgraph is not None else None
+    scene = so.scene_from_object(obj, rest=False, keep_layout=False, data=data)
     matrix = np.array(obj.matrix_world if matrix_world is None else matrix_world, dtype=np.float64)
     if not np.allclose(matrix, np.eye(4), atol=IDENTITY_TOLERANCE):
         transform_scene(scene, matrix)
@@ -49,7 +49,7 @@ def visible_splats(depsgraph):
     found = []
     for instance in depsgraph.object_instances:
         obj = instance.object.original
-        if not instance.is_instance and obj.type == "MESH" and so.is_splat(obj):
+        if not instance.is_instance and so.is_splat(obj):
             found.append((obj, np.array(instance.matrix_world, dtype=np.float64)))
     return found
 
@@ -67,7 +67,7 @@ def world_background(scene):
     world = scene.world
     if world is None:
         return np.zeros(3)
-    if world.use_nodes and world.node_tree is not None:
+    if getattr(world, "use_nodes", True) and world.node_tree is not None:  # 5.x: always nodes
         for node in world.node_tree.nodes:
             if node.type == "BACKGROUND" and not node.inputs["Color"].is_linked:
                 color = np.array(node.inputs["Color"].default_value[:3], dtype=np.float64)

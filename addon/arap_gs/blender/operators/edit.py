@@ -6,7 +6,7 @@ from bpy_extras.io_utils import ExportHelper
 
 from .. import api
 from ..adapter import handles as ah
-from ..panels import active_splat
+from ..selection import active_splat
 from .common import USER_ERRORS, report_failure
 
 

@@ -6,7 +6,8 @@ from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ...bridge.settings import ExportSettings, ImportSettings
 from .. import api
-from ..panels import active_splat
+from ..adapter import splat_object as so
+from ..selection import active_splat
 from .common import USER_ERRORS, report_failure
 
 AXIS_ITEMS = [
@@ -39,7 +40,7 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
         default=True)
 
     def invoke(self, context, event):
-        from ..properties import preferences
+        from ..preferences import preferences
 
         prefs = preferences(context)
         if prefs is not None:
@@ -53,7 +54,7 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
             obj = api.import_ply(settings.filepath, settings)
         except USER_ERRORS as exc:
             return report_failure(self, exc)
-        self.report({"INFO"}, f"Imported {len(obj.data.vertices):,} Gaussians as {obj.name!r}")
+        self.report({"INFO"}, f"Imported {so.count(obj):,} Gaussians as {obj.name!r}")
         return {"FINISHED"}
 
 

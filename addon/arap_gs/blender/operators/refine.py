@@ -10,17 +10,13 @@ import bpy
 from bpy.props import EnumProperty, StringProperty
 
 from .. import api
-from ..panels import active_splat
+from ..selection import active_splat
+from ..ui_state import REFINE_STATES
 from .common import USER_ERRORS, report_failure
 
 SOURCES = [("ORBIT", "Automatic Orbit", "Cameras on rings around the edited region, supervised by the original"),
            ("SCENE", "Scene Cameras", "Every camera object of the scene, supervised by renders of the original"),
            ("DATASET", "Dataset", "The cameras and photos of a dataset (COLMAP, transforms.json, cameras.json)")]
-
-
-# splat object name -> the state of its last refinement ("running", "finished", "cancelled", "failed"),
-# for the panel (and for checks of the modal flow).
-STATES = {}
 
 
 class ARAPGS_OT_refine(bpy.types.Operator):
@@ -43,7 +39,7 @@ class ARAPGS_OT_refine(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         splat = active_splat(context)
-        return splat is not None and STATES.get(splat.name) != "running"
+        return splat is not None and REFINE_STATES.get(splat.name) != "running"
 
     def _start(self, context):
         from ...bridge.refine_job import RefineJob
@@ -71,7 +67,7 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         self._timer = wm.event_timer_add(0.25, window=context.window)
         wm.progress_begin(0, 1000)
         wm.modal_handler_add(self)
-        STATES[self._splat_name] = "running"
+        REFINE_STATES[self._splat_name] = "running"
         return {"RUNNING_MODAL"}
 
     def modal(self, context, event):
@@ -79,7 +75,7 @@ class ARAPGS_OT_refine(bpy.types.Operator):
             self._job.cancel()
             self._job.wait()
             self._finish(context)
-            STATES[self._splat_name] = "cancelled"
+            REFINE_STATES[self._splat_name] = "cancelled"
             self.report({"WARNING"}, "Refinement cancelled; the splat is unchanged")
             return {"CANCELLED"}
         if event.type != "TIMER":
@@ -90,11 +86,11 @@ class ARAPGS_OT_refine(bpy.types.Operator):
             context.workspace.status_text_set(self._job.status())
             return {"RUNNING_MODAL"}
         self._finish(context)
-        STATES[self._splat_name] = state
+        REFINE_STATES[self._splat_name] = state
         return self._conclude(context, state)
 
     def _conclude(self, context, state):
-        from ..adapter import refine_inputs
+        from ..adapter import splat_object as so
 
         if state == "failed":
             return report_failure(self, self._job.error)
@@ -104,7 +100,7 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         if splat is None:
             self.report({"ERROR"}, f"{self._splat_name!r} was deleted during the refinement")
             return {"CANCELLED"}
-        refine_inputs.write_refined(splat, self._job.result)
+        so.write_refined(splat, self._job.result)
         self.report({"INFO"}, f"Refined {splat.name} in {sum(self._job.report.get('seconds', {}).values()):.1f} s")
         return {"FINISHED"}
 

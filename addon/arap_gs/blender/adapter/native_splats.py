@@ -1,0 +1,311 @@
+"""Splats stored as Blender 5.3's own Gaussian splat point clouds (``PointCloud.type ==
+'GAUSSIAN_SPLAT'``), which Blender draws as real Gaussians in Solid, Material Preview
+and Rendered views and renders with EEVEE, Workbench and Cycles.
+
+Point attributes (conversions in arap_gs.splat_attributes):
+    position, rotation, scale, radiance:base, radiance:sh_<k>
+                        Blender's built-ins: what Blender draws
+    arapgs_rotation     FLOAT4        the stored quaternions (any norm)     } exact columns: the values
+    arapgs_log_scale    FLOAT_VECTOR  the stored log-scales                 } the built-ins round, kept
+    arapgs_opacity      FLOAT         the stored logit opacities            } by objects ARAP-GS imports
+    arapgs_normal       FLOAT_VECTOR  normals, when the source has them
+    <ply name>          every other PLY property, stored as bridge.layout says (as Blender's
+                        own PLY importer stores them)
+
+Objects made by Blender's own PLY or SPZ importer have only the built-ins (and extra
+properties): ARAP-GS adopts them as they are, reading rotation, scale and opacity from
+the built-ins, so what Blender's conversion rounded stays rounded. Attributes Blender
+draws with defaults when missing are read with the same defaults.
+
+The functions mirror adapter.mesh_splats (adapter.splat_object dispatches to one or the
+other).
+"""
+
+import numpy as np
+
+from ... import splat_attributes as sa
+from ...bridge import columns as cols
+from ...bridge import layout as lay
+
+BASE, EXACT_ROTATION, EXACT_LOG_SCALE, EXACT_OPACITY, NORMAL = (
+    "radiance:base", "arapgs_rotation", "arapgs_log_scale", "arapgs_opacity", "arapgs_normal")
+# Attribute name -> (data type, floats per point, foreach_get/set key).
+_TYPES = {
+    "position": ("FLOAT_VECTOR", 3, "vector"),
+    "rotation": ("QUATERNION", 4, "value"),
+    "scale": ("FLOAT_VECTOR", 3, "vector"),
+    BASE: ("FLOAT4", 4, "vector"),
+    EXACT_ROTATION: ("FLOAT4", 4, "vector"),
+    EXACT_LOG_SCALE: ("FLOAT_VECTOR", 3, "vector"),
+    EXACT_OPACITY: ("FLOAT", 1, "value"),
+    NORMAL: ("FLOAT_VECTOR", 3, "vector"),
+}
+_KEYS = {"FLOAT": "value", "INT": "value", "INT8": "value", "FLOAT_VECTOR": "vector", "FLOAT4": "vector",
+         "QUATERNION": "value"}
+# What Blender draws for a missing built-in (draw_cache_impl_gsplat.cc).
+_DEFAULTS = {"scale": (1e-3, 1e-3, 1e-3), "rotation": (0.0, 0.0, 0.0, 1.0), BASE: (0.0, 0.0, 0.0, 0.5)}
+# The buffer name of arap_gs.splat_attributes for each attribute.
+_BUFFER = {"position": "position", "rotation": "rotation", "scale": "scale", BASE: "base",
+           EXACT_ROTATION: "exact_rotation", EXACT_LOG_SCALE: "exact_log_scale", EXACT_OPACITY: "exact_opacity"}
+_BUILTIN_NAMES = ("position", "rotation", "scale", "radius", BASE)
+_PLY_NAMED_TYPES = {"FLOAT": "float", "INT": "int", "INT8": "char"}
+
+
+def sh_name(k):
+    return f"radiance:sh_{k}"
+
+
+def is_native_splat(data):
+    return getattr(data, "type", None) == "GAUSSIAN_SPLAT"
+
+
+def new_data(name):
+    import bpy
+
+    data = bpy.data.pointclouds.new(name)
+    data.type = "GAUSSIAN_SPLAT"
+    return data
+
+
+def new_plain_data(name):
+    """A point cloud Blender does not draw as splats (for rest copies nothing links)."""
+    import bpy
+
+    return bpy.data.pointclouds.new(name)
+
+
+def remove_data(data):
+    import bpy
+
+    bpy.data.pointclouds.remove(data)
+
+
+def count(data):
+    return len(data.points)
+
+
+def sh_coefficients(record):
+    return sa.SH_PER_CHANNEL[int(record["sh_degree"])]
+
+
+def attribute_names(record, fields):
+    """The attributes that hold the given Scene fields."""
+    names = []
+    if "means" in fields:
+        names.append("position")
+    if "rotations" in fields:
+        names += ["rotation", EXACT_ROTATION]
+    if "log_scales" in fields:
+        names += ["scale", EXACT_LOG_SCALE]
+    if "f_dc" in fields or "opacity" in fields:
+        names += [BASE, EXACT_OPACITY]
+    if "f_rest" in fields:
+        names += [sh_name(k) for k in range(sh_coefficients(record))]
+    if "normals" in fields and record["has_normals"]:
+        names.append(NORMAL)
+    return names
+
+
+def _type_of(name):
+    return _TYPES.get(name, ("FLOAT_VECTOR", 3, "vector"))  # radiance:sh_<k>
+
+
+# --- attribute access ------------------------------------------------------------------------
+
+
+def write_attribute(data, name, data_type, values):
+    """Creates (or replaces, when its type differs) a point attribute and fills it."""
+    attr = data.attributes.get(name)
+    if attr is not None and (attr.data_type != data_type or attr.domain != "POINT"):
+        data.attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = data.attributes.new(name, data_type, "POINT")
+    attr.data.foreach_set(_KEYS[data_type], np.ascontiguousarray(values).reshape(-1))
+
+
+def read_attribute(data, name, out):
+    """Fills the float32 array ``out`` from a point attribute; False when there is none."""
+    attr = data.attributes.get(name)
+    if attr is None:
+        return False
+    attr.data.foreach_get(_KEYS[attr.data_type], out.reshape(-1))
+    return True
+
+
+def read_positions(data):
+    out = np.empty((count(data), 3), dtype=np.float32)
+    read_attribute(data, "position", out)
+    return out
+
+
+def write_positions(data, positions):
+    write_attribute(data, "position", "FLOAT_VECTOR", np.ascontiguousarray(positions, dtype=np.float32))
+
+
+# --- the layout record of an object Blender made ---------------------------------------------
+
+
+def extra_attributes(data):
+    """[(name, PLY type)] of the point attributes that are neither Blender's nor ARAP-GS's."""
+    found = []
+    for attr in data.attributes:
+        name = attr.name
+        if (attr.domain != "POINT" or name.startswith((".", "radiance:", lay.RESERVED_PREFIX)) or name in _BUILTIN_NAMES
+                or attr.data_type not in _PLY_NAMED_TYPES or not name.isidentifier()):
+            continue
+        found.append((name, _PLY_NAMED_TYPES[attr.data_type]))
+    return found
+
+
+def coefficient_count(data):
+    m = 0
+    while data.attributes.get(sh_name(m)) is not None:
+        m += 1
+    return m
+
+
+def record_from_attributes(data):
+    """The layout record of a splat point cloud that ARAP-GS did not import (standard order)."""
+    degree = sa.sh_degree_of(coefficient_count(data))
+    has_normals = data.attributes.get(NORMAL) is not None
+    names = list(cols.POSITION_NAMES) + cols.standard_column_names(degree, has_normals)
+    return {"sh_degree": degree, "has_normals": has_normals, "header_lines": [],
+            "properties": [[n, "float"] for n in names] + [list(p) for p in extra_attributes(data)]}
+
+
+# --- scenes ----------------------------------------------------------------------------------
+
+
+def fill(data, scene, record):
+    """Every attribute of ``scene`` into an empty splat point cloud, exact columns included."""
+    if scene.count:
+        data.resize(scene.count)
+    write_scene(data, scene, record, ("means", "rotations", "log_scales", "f_dc", "opacity", "f_rest", "normals"),
+                exact=True)
+    types = dict(record["properties"])
+    for name in scene.extra_names:
+        ply_type = types.get(name, "float")
+        write_attribute(data, name, lay.attribute_type(ply_type), lay.to_storage(scene.extra(name), ply_type))
+
+
+def keeps_exact(data):
+    return data.attributes.get(EXACT_OPACITY) is not None
+
+
+def write_scene(data, scene, record, fields, exact=None):
+    """Writes the named Scene fields into the built-ins (and the exact columns the object keeps)."""
+    if scene.count != count(data):
+        raise ValueError(f"scene has {scene.count} Gaussians, {data.name!r} has {count(data)}")
+    exact = keeps_exact(data) if exact is None else exact
+    names = [n for n in attribute_names(record, fields) if exact or n not in (EXACT_ROTATION, EXACT_LOG_SCALE,
+                                                                               EXACT_OPACITY)]
+    if names == ["position"]:  # a live step: no conversion needed
+        write_positions(data, scene.means)
+        data.update_tag()
+        return
+    m = sh_coefficients(record)
+    wanted = [_BUFFER[n] for n in names if n in _BUFFER]
+    if any(n.startswith("radiance:sh_") for n in names):
+        wanted.append("sh")
+    buffers = sa.to_splat_attributes(scene, sa.new_buffers(scene.count, m, wanted))
+    for name in names:
+        if name.startswith("radiance:sh_"):
+            write_attribute(data, name, "FLOAT_VECTOR", buffers["sh"][int(name[len("radiance:sh_"):])])
+        elif name == NORMAL:
+            write_attribute(data, NORMAL, "FLOAT_VECTOR", scene.normals)
+        else:
+            write_attribute(data, name, _TYPES[name][0], buffers[_BUFFER[name]])
+    data.update_tag()
+
+
+def _read_builtins(data, record, rest):
+    """{buffer name: array} of the built-ins and exact columns, each from ``rest`` when it holds it."""
+    n, m = count(data), sh_coefficients(record)
+    arrays = sa.new_buffers(n, m, sa.BUILTIN)
+    exact = {}
+    for name, buffer in _BUFFER.items():
+        source = rest if rest is not None and rest.attributes.get(name) is not None else data
+        if name in (EXACT_ROTATION, EXACT_LOG_SCALE, EXACT_OPACITY):
+            # An exact column is read with its built-in's source, or not at all.
+            builtin = {EXACT_ROTATION: "rotation", EXACT_LOG_SCALE: "scale", EXACT_OPACITY: BASE}[name]
+            source = rest if rest is not None and rest.attributes.get(builtin) is not None else data
+            if source.attributes.get(name) is not None:
+                exact[buffer] = np.empty(sa.buffer_shapes(n, m)[buffer], dtype=np.float32)
+                read_attribute(source, name, exact[buffer])
+            continue
+        if not read_attribute(source, name, arrays[buffer]):
+            if name not in _DEFAULTS:
+                raise ValueError(f"splat object data {data.name!r} has no {name!r} attribute")
+            arrays[buffer][:] = _DEFAULTS[name]
+    for k in range(m):
+        source = rest if rest is not None and rest.attributes.get(sh_name(k)) is not None else data
+        if not read_attribute(source, sh_name(k), arrays["sh"][k]):
+            raise ValueError(f"splat object data {data.name!r} has no {sh_name(k)!r} attribute")
+    return arrays, exact
+
+
+def read_scene(data, record, rest=None):
+    """(Scene, warnings): the object's Gaussians; positions and deformed fields from ``rest``."""
+    arrays, exact = _read_builtins(data, record, rest)
+    scene, ignored = sa.scene_from_splat_attributes(dict(arrays, **exact), has_normals=record["has_normals"])
+    if record["has_normals"]:
+        source = rest if rest is not None and rest.attributes.get(NORMAL) is not None else data
+        normals = np.empty((scene.count, 3), dtype=np.float32)
+        if not read_attribute(source, NORMAL, normals):
+            normals[:] = 0.0
+        scene.normals = normals
+    for name, ply_type in lay.extra_properties(record):
+        attr = data.attributes.get(name)
+        if attr is None:
+            raise ValueError(f"splat object data {data.name!r} has no attribute {name!r} (a property of its source)")
+        buffer = lay.storage_buffer(scene.count, ply_type)
+        attr.data.foreach_get(_KEYS[attr.data_type], buffer)
+        scene.set_extra(name, lay.from_storage(buffer, ply_type))
+    warnings = [f"{count_:,} Gaussians' {what} changed in Blender since import: read from Blender's values"
+                for what, count_ in (("rotations", ignored["rotation"]), ("scales", ignored["log_scale"]),
+                                     ("opacities", ignored["opacity"])) if count_]
+    return scene, warnings
+
+
+# --- rest copies -----------------------------------------------------------------------------
+
+
+def _copy_attribute(source, target, name):
+    attr = source.attributes.get(name)
+    if attr is None:
+        return
+    data_type = attr.data_type
+    width = 4 if data_type in ("FLOAT4", "QUATERNION") else 3 if data_type == "FLOAT_VECTOR" else 1
+    values = np.empty(width * len(attr.data), dtype=np.float32)
+    attr.data.foreach_get(_KEYS[data_type], values)
+    write_attribute(target, name, data_type, values)
+
+
+def new_rest(data, record, fields, name):
+    """A point cloud (not drawn as splats) holding copies of the named fields' attributes."""
+    rest = new_plain_data(name)
+    if count(data):
+        rest.resize(count(data))
+    for attribute in attribute_names(record, fields):
+        _copy_attribute(data, rest, attribute)
+    return rest
+
+
+def restore_rest(data, rest, record, fields):
+    for attribute in attribute_names(record, fields):
+        _copy_attribute(rest, data, attribute)
+    data.update_tag()
+
+
+# --- selection -------------------------------------------------------------------------------
+
+
+def selected(obj):
+    """(N,) bool: the points selected in edit mode (Blender's ``.selection`` attribute)."""
+    data = obj.data
+    flags = np.zeros(count(data), dtype=bool)
+    attr = data.attributes.get(".selection")
+    if attr is not None:
+        attr.data.foreach_get("value", flags)
+    return flags

@@ -1,0 +1,199 @@
+"""Blender 5.3+'s own splat objects: what ARAP-GS's import makes, and objects made by
+Blender's own PLY importer, adopted as they are (run.py runs this file only where
+Blender has native splats; the other lanes check that the mesh storage is used)."""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+from mathutils import Vector
+
+import splat_data as sd
+
+PLAYBOT = "playbot/playbot_lod4.ply"
+FRUIT = "fruit_drops/fruit_drops_minimal.ply"
+
+
+def blender_import(path):
+    """Blender's own File > Import > Stanford PLY."""
+    assert bpy.ops.wm.ply_import(filepath=str(path)) == {"FINISHED"}
+    obj = bpy.context.active_object
+    assert sd.is_native(obj)
+    return obj
+
+
+def sigmoid(x):
+    return 1 / (1 + np.exp(-np.asarray(x, dtype=np.float64)))
+
+
+def unit(q):
+    q = np.asarray(q, dtype=np.float64)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def assert_same_splats(a, b, opacity_atol=1e-7, scale_rtol=1e-6, rotation_atol=1e-7):
+    """Two scenes show the same Gaussians: positions and SH exact; opacity compared after the sigmoid,
+    scales after the exp and rotations normalised, each within what float32 keeps of Blender's conversion."""
+    np.testing.assert_array_equal(a.means, b.means)
+    np.testing.assert_array_equal(a.f_dc, b.f_dc)
+    np.testing.assert_array_equal(a.f_rest, b.f_rest)
+    np.testing.assert_allclose(sigmoid(a.opacity), sigmoid(b.opacity), atol=opacity_atol, rtol=0)
+    np.testing.assert_allclose(np.exp(a.log_scales.astype(np.float64)), np.exp(b.log_scales.astype(np.float64)),
+                               rtol=scale_rtol)
+    np.testing.assert_allclose(unit(a.rotations), unit(b.rotations), atol=rotation_atol, rtol=0)
+
+
+def add_handles(obj, radius_fraction=0.2):
+    from arap_gs.blender import api
+
+    p = sd.positions(obj)
+    extent = float(np.linalg.norm(np.ptp(p, axis=0)))
+    axis = int(np.argmax(np.ptp(p, axis=0)))
+    world = lambda q: tuple(obj.matrix_world @ Vector([float(v) for v in q]))  # noqa: E731
+    api.add_handle(obj, "ANCHOR", at="NEAREST", location=world(p[np.argmin(p[:, axis])]),
+                   radius=radius_fraction * extent)
+    drag = api.add_handle(obj, "DRAG", at="NEAREST", location=world(p[np.argmax(p[:, axis])]),
+                          radius=radius_fraction * extent)
+    drag.location.z += 0.1 * extent
+    drag.rotation_euler.x = math.radians(20)
+    bpy.context.view_layer.update()
+    return drag
+
+
+def test_import_makes_a_native_splat_with_exact_columns(fresh, data, addon):
+    from arap_gs.blender.adapter import splat_object as so
+
+    obj = bpy.context.active_object if bpy.ops.arap_gs.import_ply(filepath=str(data(PLAYBOT))) else None
+    assert sd.is_native(obj) and so.is_native(obj) and so.is_splat(obj)
+    assert {a.name for a in obj.data.attributes} >= {"position", "rotation", "scale", "radiance:base",
+                                                     "arapgs_rotation", "arapgs_log_scale", "arapgs_opacity"}
+    sd.builtins_agree_with_exact(obj)
+
+
+def test_blender_import_is_a_splat_object(fresh, data):
+    from arap_gs.blender import api
+    from arap_gs.blender.adapter import splat_object as so
+    from arap_gs.blender.selection import active_splat
+
+    obj = blender_import(data(PLAYBOT))
+    assert so.is_splat(obj) and not obj.arap_gs.is_splat  # adopted as it is: nothing written on import
+    assert active_splat(bpy.context) == obj
+    assert so.record(obj)["sh_degree"] == 2 and so.count(obj) == len(obj.data.points)
+    with pytest.raises(ValueError, match="no handles"):
+        api.recipe(obj)
+
+
+@pytest.mark.parametrize("relative", [PLAYBOT, FRUIT])
+def test_blender_import_then_export_keeps_what_blender_kept(fresh, data, tmp_path, addon, relative):
+    source = data(relative)
+    obj = blender_import(source)
+    out = tmp_path / "out.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out)) == {"FINISHED"}
+    original, exported = addon.load_ply(source), addon.load_ply(out)
+    assert_same_splats(exported, original)
+    assert exported.extra_names == original.extra_names  # extra properties survive Blender's import
+    for name in original.extra_names:
+        np.testing.assert_array_equal(exported.extra(name), original.extra(name))
+    assert not exported.has_normals  # Blender's importer drops normals
+
+
+def test_adopted_splat_deforms_like_the_engine(fresh, data, tmp_path, addon):
+    from arap_gs.blender import api
+    from arap_gs.blender.adapter import splat_object as so
+
+    source = data(PLAYBOT)
+    obj = blender_import(source)
+    obj.arap_gs.nodes = 1200
+    held = so.scene_from_object(obj, keep_layout=False)  # the Gaussians as Blender holds them
+    before = {name: sd.attribute(obj, name) for name in ("position", "rotation", "scale", "radiance:base")}
+    add_handles(obj)
+    recipe = api.recipe(obj)
+    summary = api.deform(obj)
+    assert summary["moved_gaussians"] > 1000 and summary["warnings"] == []
+
+    expected, _ = addon.deform(held, recipe)
+    np.testing.assert_array_equal(sd.positions(obj), expected.means)
+    m = expected.f_rest.shape[1] // 3
+    for k in (0, m - 1):
+        np.testing.assert_array_equal(sd.attribute(obj, f"radiance:sh_{k}"), expected.f_rest[:, [k, m + k, 2 * m + k]])
+    np.testing.assert_allclose(sd.attribute(obj, "rotation"), unit(expected.rotations), atol=1e-7)
+    np.testing.assert_allclose(sd.attribute(obj, "scale"), np.exp(expected.log_scales.astype(np.float64)), rtol=1e-6)
+
+    # The engine's CLI on the file gives the same splats, within what Blender's import rounded.
+    out = tmp_path / "edited.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out)) == {"FINISHED"}
+    cli, _ = addon.deform(addon.load_ply(source), recipe)
+    assert_same_splats(addon.load_ply(out), cli, rotation_atol=2e-6)
+
+    # Reset restores Blender's own attributes bit for bit.
+    assert api.reset(obj) is True
+    for name, values in before.items():
+        np.testing.assert_array_equal(sd.attribute(obj, name), values, err_msg=name)
+
+
+def test_edits_keep_the_builtins_in_step_with_the_exact_columns(fresh, data, addon):
+    from arap_gs.blender import api
+
+    assert bpy.ops.arap_gs.import_ply(filepath=str(data(PLAYBOT))) == {"FINISHED"}
+    obj = bpy.context.active_object
+    obj.arap_gs.nodes = 1200
+    add_handles(obj)
+    api.deform(obj)
+    sd.builtins_agree_with_exact(obj)
+    obj.arap_gs.interpolation = "affine"  # scales change too
+    api.deform(obj)
+    sd.builtins_agree_with_exact(obj)
+
+
+def test_a_change_blender_makes_wins_over_a_stale_exact_column(fresh, data, tmp_path, addon):
+    """Rotating a few Gaussians' built-in quaternions (as a Geometry Nodes transform would) is kept on export."""
+    from arap_gs.blender import api
+
+    source = data(PLAYBOT)
+    assert bpy.ops.arap_gs.import_ply(filepath=str(source), axis="NONE") == {"FINISHED"}
+    obj = bpy.context.active_object
+    rotation = sd.attribute(obj, "rotation")
+    changed = np.arange(0, len(rotation), 500)
+    rotation[changed] = [0.0, 1.0, 0.0, 0.0]
+    obj.data.attributes["rotation"].data.foreach_set("value", rotation.reshape(-1))
+    out = api.export_ply(obj, tmp_path / "out.ply")
+    exported, original = addon.load_ply(out), addon.load_ply(source)
+    np.testing.assert_array_equal(exported.rotations[changed], rotation[changed])
+    kept = np.setdiff1d(np.arange(len(rotation)), changed)
+    np.testing.assert_array_equal(exported.rotations[kept], original.rotations[kept])  # exact elsewhere
+    np.testing.assert_array_equal(exported.log_scales, original.log_scales)
+
+
+def test_bounds_follow_a_deformation(fresh, data):
+    """Blender's bounding box (culling, framing) is recomputed after the add-on writes positions."""
+    from arap_gs.blender import api
+
+    assert bpy.ops.arap_gs.import_ply(filepath=str(data(PLAYBOT)), axis="NONE") == {"FINISHED"}
+    obj = bpy.context.active_object
+    add_handles(obj)
+    obj.arap_gs.nodes = 1200
+    before = np.array([tuple(c) for c in obj.bound_box])
+    api.deform(obj)
+    bpy.context.view_layer.update()
+    assert np.abs(np.array([tuple(c) for c in obj.bound_box]) - before).max() > 0.05
+    p = sd.positions(obj)
+    corners = np.array([tuple(c) for c in obj.bound_box])
+    # Blender pads point bounds by the point radius (0.01 when a cloud has no radius attribute).
+    np.testing.assert_allclose(corners.min(axis=0), p.min(axis=0) - 0.01, atol=1e-6)
+    np.testing.assert_allclose(corners.max(axis=0), p.max(axis=0) + 0.01, atol=1e-6)
+
+
+def test_rest_copy_is_not_drawn_and_goes_with_reset(fresh, data):
+    from arap_gs.blender import api
+
+    assert bpy.ops.arap_gs.import_ply(filepath=str(data(PLAYBOT))) == {"FINISHED"}
+    obj = bpy.context.active_object
+    obj.arap_gs.nodes = 1200
+    add_handles(obj)
+    api.deform(obj)
+    rest = obj.arap_gs.rest_points
+    assert rest is not None and rest.users == 1 and getattr(rest, "type", "POINTS") == "POINTS"
+    name = rest.name
+    api.reset(obj)
+    assert obj.arap_gs.rest_points is None and name not in bpy.data.pointclouds
