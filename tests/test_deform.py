@@ -303,6 +303,26 @@ def test_recipe_files_and_defaults(tmp_path):
         arap_gs.validate_recipe({"nodes": float("nan")})
 
 
+@pytest.mark.parametrize("rotate", [{"axis": [0.3, 1.0, -0.2], "degrees": 35.0},
+                                    {"quaternion": [0.9537169501352666, 7.9e-17, -0.30070580144833514, -3.9e-16]},
+                                    {"quaternion": [2.0, 0.1, -0.4, 0.3]}])
+def test_a_spelled_out_recipe_deforms_exactly_like_its_source(tmp_path, rotate):
+    """validate_recipe / load_recipe are idempotent, and their output edits bit for bit like the input."""
+    scene = bar_scene(2000)
+    recipe = bend_recipe(scene, degrees=30.0)
+    recipe["handles"][1]["rotate"] = rotate
+    spelled = arap_gs.validate_recipe(recipe)
+    assert arap_gs.validate_recipe(spelled) == spelled
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(recipe))
+    assert arap_gs.load_recipe(path) == spelled
+    direct, _ = arap_gs.deform(scene, recipe)
+    for other in (spelled, arap_gs.load_recipe(path)):
+        again, _ = arap_gs.deform(scene, other)
+        for field in ("means", "rotations", "f_rest"):
+            np.testing.assert_array_equal(getattr(again, field), getattr(direct, field), err_msg=field)
+
+
 def test_scene_and_output_errors():
     scene = bar_scene(100)
     with pytest.raises(ValueError, match="the edit region contains 0 Gaussians"):

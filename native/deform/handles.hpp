@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct Handle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0;
   Eigen::Vector3d translate = Eigen::Vector3d::Zero();
+  // The rotation as the recipe gave it (a unit quaternion) and as the matrix it acts by;
+  // a recipe written back spells out the quaternion, so reading it again gives the same matrix.
+  Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <set>
 
 #include "core/errors.hpp"
@@ -53,7 +54,14 @@ std::string get_choice(const json& j, const std::string& where, const std::set<s
   return j.get<std::string>();
 }
 
-Eigen::Matrix3d parse_rotation(const json& j, const std::string& where) {
+// A quaternion already unit to rounding is kept as given, so that normalising is
+// idempotent: a recipe written back by normalized_recipe reads as the same rotation.
+Eigen::Quaterniond unit_quaternion(Eigen::Quaterniond q) {
+  if (std::abs(q.squaredNorm() - 1.0) > 8 * std::numeric_limits<double>::epsilon()) q.normalize();
+  return q;
+}
+
+Eigen::Quaterniond parse_rotation(const json& j, const std::string& where) {
   if (j.is_object() && j.contains("quaternion")) {
     check_keys(j, where, {"quaternion"});
     const json& q = j["quaternion"];
@@ -61,14 +69,14 @@ Eigen::Matrix3d parse_rotation(const json& j, const std::string& where) {
     Eigen::Quaterniond qq(get_number(q[0], where + ".quaternion[0]"), get_number(q[1], where + ".quaternion[1]"),
                           get_number(q[2], where + ".quaternion[2]"), get_number(q[3], where + ".quaternion[3]"));
     if (!(qq.norm() > 1e-12)) fail(where + ".quaternion", "must not be zero");
-    return qq.normalized().toRotationMatrix();
+    return unit_quaternion(qq);
   }
   check_keys(j, where, {"axis", "degrees"});
   if (!j.contains("axis") || !j.contains("degrees")) fail(where, "needs 'axis' and 'degrees' (or 'quaternion')");
   const Eigen::Vector3d axis = get_vec3(j["axis"], where + ".axis");
   if (!(axis.norm() > 1e-12)) fail(where + ".axis", "must not be zero");
   const double deg = get_number(j["degrees"], where + ".degrees");
-  return Eigen::AngleAxisd(deg * M_PI / 180.0, axis.normalized()).toRotationMatrix();
+  return unit_quaternion(Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180.0, axis.normalized())));
 }
 
 Handle parse_handle(const json& j, const std::string& where) {
@@ -85,7 +93,10 @@ Handle parse_handle(const json& j, const std::string& where) {
   if (h.kind == Handle::Kind::Anchor && has_motion)
     fail(where, "an anchor keeps its nodes fixed; it cannot have translate, rotate or scale");
   if (j.contains("translate")) h.translate = get_vec3(j["translate"], where + ".translate");
-  if (j.contains("rotate")) h.rotation = parse_rotation(j["rotate"], where + ".rotate");
+  if (j.contains("rotate")) {
+    h.quaternion = parse_rotation(j["rotate"], where + ".rotate");
+    h.rotation = h.quaternion.toRotationMatrix();
+  }
   if (j.contains("scale")) {
     h.scale = get_vec3(j["scale"], where + ".scale");
     if (!(h.scale.minCoeff() > 0)) fail(where + ".scale", "must be positive in every axis");
@@ -194,7 +205,7 @@ std::string recipe_to_json(const EditRecipe& r) {
   for (const Handle& h : r.handles) {
     json hj{{"kind", h.kind == Handle::Kind::Drag ? "drag" : "anchor"}, {"center", vec(h.center)}, {"radius", h.radius}};
     if (h.kind == Handle::Kind::Drag) {
-      const Eigen::Quaterniond q(h.rotation);
+      const Eigen::Quaterniond& q = h.quaternion;
       hj["translate"] = vec(h.translate);
       hj["rotate"] = {{"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})}};
       hj["scale"] = vec(h.scale);
