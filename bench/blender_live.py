@@ -2,7 +2,10 @@
 
     blender -b --factory-startup --python bench/blender_live.py -- \
         [--counts 100000 1000000] [--steps 8] [--out bench/results/blender_live.json]
+    python bench/blender_live.py -- ...          (the same with the bpy module, e.g. Blender 5.3)
 
+Blender 5.3+ holds the splat as its own splat point cloud, older versions as a mesh with
+the Geometry Nodes display (the "storage" in the result).
 For each size, a synthetic splat (Gaussians on a bumpy sheet, SH degree 3) gets an
 anchor and a drag handle; then the drag handle moves ``steps`` times and each step
 is what live mode does while the handle moves: the handler records the move, the
@@ -20,8 +23,8 @@ import statistics
 import sys
 import time
 
+import bpy  # first: with the bpy module, importing bpy puts addon_utils on sys.path
 import addon_utils
-import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -57,7 +60,7 @@ def measure(api, live, arap_gs, n, steps):
     t0 = time.perf_counter()
     live.tick()  # switching Live on: precompute + first full solve
     first = time.perf_counter() - t0
-    step_s, display_s = [], []
+    step_s, display_s, stages = [], [], []
     for i in range(steps):
         drag.location.z += 0.02
         bpy.context.view_layer.update()  # runs the depsgraph handler: records the move
@@ -69,6 +72,7 @@ def measure(api, live, arap_gs, n, steps):
         t0 = time.perf_counter()
         assert live.tick(now=now) == {obj.name: "live"}
         step_s.append(time.perf_counter() - t0)
+        stages.append(dict(live._SOLVERS[obj.name].timings))
         t0 = time.perf_counter()
         bpy.context.evaluated_depsgraph_get().update()
         display_s.append(time.perf_counter() - t0)
@@ -79,11 +83,18 @@ def measure(api, live, arap_gs, n, steps):
     t0 = time.perf_counter()
     api.deform(obj)
     one_shot = time.perf_counter() - t0
+    from arap_gs.blender.adapter import splat_object as so
+
+    step_median = statistics.median(step_s)
+    display_median = statistics.median(display_s)
     return {"gaussians": n, "nodes": obj.arap_gs.nodes, "steps": steps,
-            "live_step_median_s": statistics.median(step_s), "display_update_median_s": statistics.median(display_s),
+            "storage": "native" if so.is_native(obj) else "mesh",
+            "live_step_median_s": step_median, "display_update_median_s": display_median,
+            "step_and_update_median_s": statistics.median([a + b for a, b in zip(step_s, display_s)]),
+            "stage_medians_s": {k: statistics.median(t[k] for t in stages) for k in ("solve", "apply", "write")},
             "first_step_with_precompute_s": first, "release_full_update_s": release,
             "peer_one_shot_deform_s": one_shot,
-            "peer_over_live_step": one_shot / statistics.median(step_s),
+            "peer_over_live_step": one_shot / step_median,
             "live_steps_s": step_s, "display_updates_s": display_s}
 
 

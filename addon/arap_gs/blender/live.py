@@ -57,22 +57,29 @@ class LiveSolver:
         self.recipe = recipe
         self.live = Deformer(self.rest, live_recipe(recipe, live_nodes, live_iterations))
         self.out = self.rest.copy()
+        self.timings = {}
 
     def matches(self, obj, live_nodes, live_iterations):
         return (self.token == so.settings(obj).edit_token
                 and self.parameters == (edit.edit_parameters(obj), edit.region(obj), live_nodes, live_iterations))
 
     def step(self, obj, handles, full):
-        """Solves for ``handles``; writes positions (coarse solve) or, when ``full``, every attribute."""
+        """Solves for ``handles``; writes positions (coarse solve) or, when ``full``, every attribute.
+
+        ``timings`` then holds the seconds of each stage (precompute, solve, apply, write).
+        """
         from .. import Deformer
 
-        if full:
-            solver = Deformer(self.rest, dict(self.recipe, handles=handles))
-        else:
-            solver = self.live
+        t0 = time.perf_counter()
+        solver = Deformer(self.rest, dict(self.recipe, handles=handles)) if full else self.live
+        t1 = time.perf_counter()
         solver.solve(handles)
+        t2 = time.perf_counter()
         solver.apply(self.out, part="all" if full else "positions")
+        t3 = time.perf_counter()
         so.write_deformed_scene(obj, self.out, positions_only=not full)
+        t4 = time.perf_counter()
+        self.timings = {"precompute": t1 - t0, "solve": t2 - t1, "apply": t3 - t2, "write": t4 - t3}
         return solver
 
 
