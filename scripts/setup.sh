@@ -70,6 +70,19 @@ arapgs_fetch_tfjs() {
     echo "setup: warning: could not install @tensorflow/tfjs into $dir (offline?)" >&2
 }
 
+# PlayCanvas splat-transform, the third-party reader/writer of SPZ, SOG, compressed PLY and
+# .splat that the tests use to make and check those files (npm, pinned; 2.x runs on Node 18+).
+ARAPGS_SPLAT_TRANSFORM_VERSION=2.7.1
+
+arapgs_fetch_splat_transform() {
+  local dir="$1/splat-transform"
+  [ -f "$dir/node_modules/@playcanvas/splat-transform/package.json" ] && return 0
+  mkdir -p "$dir"
+  (cd "$dir" && npm install --silent --no-audit --no-fund --ignore-scripts --no-save \
+      "@playcanvas/splat-transform@$ARAPGS_SPLAT_TRANSFORM_VERSION" >&2) ||
+    echo "setup: warning: could not install @playcanvas/splat-transform into $dir (offline?)" >&2
+}
+
 arapgs_fetch_models() {
   local cache="${ARAPGS_MODEL_CACHE:-$ARAPGS_ROOT/.cache/models}" size
   [ "${ARAPGS_FETCH_MODELS:-1}" = 0 ] && return 0
@@ -80,6 +93,7 @@ arapgs_fetch_models() {
   mkdir -p "$cache"
   for size in slim medium thick; do arapgs_fetch_esrgan "$cache" "$size"; done
   arapgs_fetch_tfjs "$cache"
+  arapgs_fetch_splat_transform "$cache"
 }
 
 arapgs_install_packages

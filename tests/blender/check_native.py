@@ -197,3 +197,45 @@ def test_rest_copy_is_not_drawn_and_goes_with_reset(fresh, data):
     name = rest.name
     api.reset(obj)
     assert obj.arap_gs.rest_points is None and name not in bpy.data.pointclouds
+
+
+@pytest.fixture
+def spz_file():
+    """An SPZ file written by a third-party writer (PlayCanvas splat-transform, on the host, by the lane)."""
+    import os
+    import pathlib
+
+    path = os.environ.get("ARAPGS_TEST_SPZ")
+    if not path or not pathlib.Path(path).is_file():
+        pytest.fail(f"ARAPGS_TEST_SPZ must name an SPZ file (the lane makes one with splat-transform), got {path!r}")
+    return pathlib.Path(path)
+
+
+def test_blender_spz_import_is_adopted_and_deforms(fresh, spz_file, tmp_path, addon):
+    """An object from Blender's own SPZ importer: handles, Deform, export and Reset work on it as it is."""
+    from arap_gs.blender import api
+    from arap_gs.blender.adapter import splat_object as so
+
+    assert bpy.ops.wm.spz_import(filepath=str(spz_file)) == {"FINISHED"}
+    obj = bpy.context.active_object
+    assert sd.is_native(obj) and so.is_splat(obj)
+    obj.arap_gs.nodes = 1200
+    held = so.scene_from_object(obj, keep_layout=False)
+    out = tmp_path / "unedited.ply"
+    api.export_ply(obj, out)
+    assert_same_splats(addon.load_ply(out), held, opacity_atol=0, scale_rtol=0, rotation_atol=0)
+
+    before = {name: sd.attribute(obj, name) for name in ("position", "rotation", "scale", "radiance:base")}
+    add_handles(obj)
+    recipe = api.recipe(obj)
+    summary = api.deform(obj)
+    assert summary["moved_gaussians"] > 1000
+    expected, _ = addon.deform(held, recipe)
+    np.testing.assert_array_equal(sd.positions(obj), expected.means)
+    np.testing.assert_allclose(sd.attribute(obj, "rotation"), unit(expected.rotations), atol=1e-7)
+    edited = tmp_path / "edited.ply"
+    api.export_ply(obj, edited)
+    assert_same_splats(addon.load_ply(edited), expected)
+    assert api.reset(obj) is True
+    for name, values in before.items():
+        np.testing.assert_array_equal(sd.attribute(obj, name), values, err_msg=name)

@@ -229,6 +229,10 @@ def create_splat_object(scene, name, collection, source_path="", axis="NONE", qu
     s.import_axis = axis
     new_edit_token(obj)
     obj.rotation_euler = AXIS_ROTATIONS[axis]
+    # The world matrix too, so that scripts can place handles before the next depsgraph update.
+    from mathutils import Matrix
+
+    obj.matrix_world = Matrix(axis_matrix(axis).tolist())
     if store is mesh_splats:
         from . import display
 
