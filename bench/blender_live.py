@@ -58,7 +58,9 @@ def measure(api, live, arap_gs, n, steps):
     obj.arap_gs.live = True
     bpy.context.evaluated_depsgraph_get().update()
     t0 = time.perf_counter()
-    live.tick()  # switching Live on: precompute + first full solve
+    live.tick()  # switching Live on: precompute + first full solve (in the release worker)
+    live.wait_for_releases()
+    live.tick()
     first = time.perf_counter() - t0
     step_s, display_s, stages = [], [], []
     for i in range(steps):
@@ -77,7 +79,12 @@ def measure(api, live, arap_gs, n, steps):
         bpy.context.evaluated_depsgraph_get().update()
         display_s.append(time.perf_counter() - t0)
     t0 = time.perf_counter()
-    assert live.tick(now=now + 10.0) == {obj.name: "full"}
+    assert live.tick(now=now + 10.0) == {obj.name: "releasing"}  # the full solve starts in its worker
+    release_start = time.perf_counter() - t0
+    live.wait_for_releases()
+    t1 = time.perf_counter()
+    assert live.tick(now=now + 10.1) == {obj.name: "full"}  # its result written
+    release_write = time.perf_counter() - t1
     release = time.perf_counter() - t0
     obj.arap_gs.live = False
     t0 = time.perf_counter()
@@ -93,6 +100,7 @@ def measure(api, live, arap_gs, n, steps):
             "step_and_update_median_s": statistics.median([a + b for a, b in zip(step_s, display_s)]),
             "stage_medians_s": {k: statistics.median(t[k] for t in stages) for k in ("solve", "apply", "write")},
             "first_step_with_precompute_s": first, "release_full_update_s": release,
+            "release_main_thread_s": release_start + release_write,
             "peer_one_shot_deform_s": one_shot,
             "peer_over_live_step": one_shot / step_median,
             "live_steps_s": step_s, "display_updates_s": display_s}

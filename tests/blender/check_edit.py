@@ -185,7 +185,7 @@ def test_live_mode_follows_the_handle_and_finishes_with_a_full_update(fresh, dat
     obj = import_splat(source)
     anchor, drag, low, high = place_handles(obj, radius=0.05)
     obj.arap_gs.live = True
-    assert live.tick(now=1000.0) == {obj.name: "full"}  # switching Live on solves once
+    settle(live, obj, 1000.0)  # switching Live on solves once
     rest_rot = column(obj, "rot_0")
     drag_handle(drag, (0.0, 0.0, 0.05), (0.0, 0.0, math.radians(25)))  # the handler records the move
     assert obj.name in live._pending
@@ -201,9 +201,40 @@ def test_live_mode_follows_the_handle_and_finishes_with_a_full_update(fresh, dat
     coarse.apply(expected_live, positions_only=True)
     np.testing.assert_allclose(positions(obj), expected_live.means, atol=1e-6)
     np.testing.assert_array_equal(column(obj, "rot_0"), rest_rot)  # live steps write positions only
-    assert live.tick(now=t + 10.0) == {obj.name: "full"}  # released: the edit solved as Deform does it
+    settle(live, obj, t + 10.0)  # released: the edit solved as Deform does it, in a worker thread
     assert_matches_scene(obj, engine_result(addon, source, recipe))
     assert obj.name not in live._pending
+
+
+def settle(live, obj, now):
+    """Ticks as the timer would once the handle rests: the release solve runs in its worker, a
+    later tick writes its result."""
+    assert live.tick(now=now) == {obj.name: "releasing"}
+    live.wait_for_releases()
+    assert live.tick(now=now + 0.01) == {obj.name: "full"}
+
+
+def test_a_move_during_the_release_cancels_it(fresh, data, addon):
+    from arap_gs.blender import api, live
+
+    source = data(FRUIT)
+    obj = import_splat(source)
+    anchor, drag, low, high = place_handles(obj, radius=0.05)
+    obj.arap_gs.live = True
+    settle(live, obj, 1000.0)
+    rotations = column(obj, "rot_0")
+    drag_handle(drag, (0.0, 0.0, 0.05), (0.0, 0.0, math.radians(30)))
+    t = live._pending[obj.name]["moved"]
+    assert live.tick(now=t + 10.0) == {obj.name: "releasing"}
+    first_job = live._pending[obj.name]["job"]
+    drag_handle(drag, (0.0, 0.03, 0.0), (0.0, 0.0, 0.0))  # moved again before the result is written
+    t2 = live._pending[obj.name]["moved"]
+    assert live.tick(now=t2 + 0.01) == {obj.name: "live"}  # the live steps go on
+    first_job.wait()
+    assert live.tick(now=t2 + 0.02) == {}  # the stale result is dropped, not written
+    np.testing.assert_array_equal(column(obj, "rot_0"), rotations)
+    settle(live, obj, t2 + 10.0)
+    assert_matches_scene(obj, engine_result(addon, source, api.recipe(obj)))
 
 
 def test_write_recipe_is_read_by_the_engine(fresh, data, tmp_path, addon):

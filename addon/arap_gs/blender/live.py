@@ -7,14 +7,18 @@ node positions with a cached coarse Deformer (:class:`LiveSolver`: the
 preferences' live nodes and iterations; the factorisation is reused while the
 handles' kind, centre and radius stay the same) and writes positions only;
 once no handle has moved for ``settle_delay`` seconds (the handle was released)
-the edit is solved with its own parameters, as Deform does, and every deformed
-attribute (positions, rotations, scales, SH) is written.
+the edit is solved with its own parameters, as Deform does, in a worker thread
+(:class:`ReleaseJob`; seconds for a million Gaussians), and a later tick writes
+every deformed attribute (positions, rotations, scales, SH). A handle that moves
+again meanwhile cancels the job and live steps go on, so moving a handle never
+waits for more than one step.
 
 Timers never run in background mode: tests call :func:`record_updates` (or
 ``view_layer.update()``, which runs the handler) and :func:`tick` directly.
 """
 
 import json
+import threading
 import time
 
 import bpy
@@ -83,6 +87,46 @@ class LiveSolver:
         return solver
 
 
+class ReleaseJob:
+    """The full solve on release, in a worker thread: a fresh Deformer with the edit's own
+    parameters from the live solver's rest scene, its result in a scene of its own (the
+    live steps keep theirs). The engine releases the GIL while it works; ``cancel`` stops
+    it at the engine's next progress report."""
+
+    def __init__(self, solver, handles, moved):
+        self.solver, self.handles, self.moved = solver, handles, moved
+        self.out = solver.rest.copy()
+        self.error, self.deformer = None, None
+        self._cancel = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="arap_gs live release", daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        from .. import Deformer
+
+        try:
+            t0 = time.perf_counter()
+            deformer = Deformer(self.solver.rest, dict(self.solver.recipe, handles=self.handles),
+                                progress=lambda stage, fraction: self._cancel.is_set())
+            deformer.solve(self.handles)
+            deformer.apply(self.out, part="all")
+            self.seconds = time.perf_counter() - t0
+            self.deformer = deformer
+        except Exception as exc:  # handed to the main thread, which reports it
+            self.error = exc
+
+    @property
+    def done(self):
+        return not self._thread.is_alive()
+
+    def cancel(self):
+        self._cancel.set()
+
+    def wait(self, timeout=None):
+        self._thread.join(timeout)
+        return self.done
+
+
 # splat object name -> its LiveSolver
 _SOLVERS = {}
 # splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve}
@@ -125,7 +169,12 @@ def live_step(obj, full=False):
 
 
 def drop(obj_name=None):
-    """Forgets the cached solver of one object (or of all)."""
+    """Forgets the cached solver of one object (or of all), cancelling a release in progress."""
+    names = list(_pending) if obj_name is None else [obj_name]
+    for name in names:
+        job = _pending.get(name, {}).pop("job", None)
+        if job is not None:
+            job.cancel()
     if obj_name is None:
         _SOLVERS.clear()
     else:
@@ -161,10 +210,58 @@ def on_depsgraph_update(scene, depsgraph):
     record_updates(depsgraph)
 
 
-def tick(now=None):
-    """One timer step: live solves for moved handles, full updates for released ones.
+def _finish_release(obj, entry):
+    """Writes a finished release job's result; "full", or None when it no longer applies."""
+    job = entry.pop("job")
+    if job.error is not None:
+        if isinstance(job.error, _cancelled_type()):
+            return None
+        raise job.error
+    solver = _SOLVERS.get(obj.name)
+    if job.moved != entry["moved"] or solver is not job.solver or not solver.matches(obj, *_live_settings()):
+        return None  # moved again, or the edit changed: the live steps go on
+    so.write_deformed_scene(obj, job.out)
+    so.settings(obj).last_report = json.dumps(edit.summarise(job.deformer.report(), job.seconds, []))
+    return "full"
 
-    Returns what happened, per object: "live", "full" or an error message.
+
+def _cancelled_type():
+    from .. import Cancelled
+
+    return Cancelled
+
+
+def _step(obj, entry, now, interval, settle):
+    """What one tick does for one object: "live", "releasing", "full" or None (nothing due)."""
+    job = entry.get("job")
+    if job is not None:
+        if job.moved != entry["moved"]:
+            job.cancel()  # the handle moved again: this release is out of date
+        if not job.done:
+            return "releasing" if job.moved == entry["moved"] else _live_if_due(obj, entry, now, interval)
+        if _finish_release(obj, entry) == "full":
+            _pending.pop(obj.name, None)
+            return "full"
+    if now - entry["moved"] >= settle:
+        solver, handles = live_solver(obj)
+        entry["job"] = ReleaseJob(solver, handles, entry["moved"])
+        return "releasing"
+    return _live_if_due(obj, entry, now, interval)
+
+
+def _live_if_due(obj, entry, now, interval):
+    if now - entry["solved"] < interval:
+        return None
+    live_step(obj, full=False)
+    entry["solved"] = now
+    return "live"
+
+
+def tick(now=None):
+    """One timer step: live solves for moved handles, release solves for resting ones.
+
+    Returns what happened, per object: "live" (a live step), "releasing" (the full solve
+    runs in its worker), "full" (its result was written) or an error message.
     """
     now = time.monotonic() if now is None else now
     interval, settle = _timings()
@@ -172,22 +269,28 @@ def tick(now=None):
     for name, entry in list(_pending.items()):
         obj = bpy.data.objects.get(name)
         if obj is None or not so.is_splat(obj) or not so.settings(obj).live:
+            drop(name)
             _pending.pop(name, None)
             continue
         try:
-            if now - entry["moved"] >= settle:
-                live_step(obj, full=True)
-                _pending.pop(name, None)
-                done[name] = "full"
-            elif now - entry["solved"] >= interval:
-                live_step(obj, full=False)
-                entry["solved"] = now
-                done[name] = "live"
+            what = _step(obj, entry, now, interval, settle)
         except (ValueError, RuntimeError, ImportError) as exc:
+            drop(name)
             _pending.pop(name, None)
             done[name] = str(exc)
             print(f"ARAP-GS live update of {name!r} failed: {exc}")
+            continue
+        if what is not None:
+            done[name] = what
     return done
+
+
+def wait_for_releases(timeout=None):
+    """Waits for every release job in progress (scripts and tests; the timer never waits)."""
+    for entry in list(_pending.values()):
+        job = entry.get("job")
+        if job is not None:
+            job.wait(timeout)
 
 
 def _timer():
@@ -200,8 +303,8 @@ def set_enabled(obj, enabled):
     if enabled:
         _pending[obj.name] = {"moved": -1e9, "solved": -1.0}
     else:
-        _pending.pop(obj.name, None)
         drop(obj.name)
+        _pending.pop(obj.name, None)
 
 
 def register():
@@ -216,5 +319,5 @@ def unregister():
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
     if bpy.app.timers.is_registered(_timer):
         bpy.app.timers.unregister(_timer)
-    _pending.clear()
     drop()
+    _pending.clear()
