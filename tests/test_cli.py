@@ -99,3 +99,23 @@ def test_demo_main_job_writes_its_results(tmp_path):
         assert (tmp_path / name).exists() and str(tmp_path / name) in proc.stdout
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["energy"][-1] < report["initial_energy"]
+
+
+@pytest.mark.parametrize("error,status,text", [
+    (lambda: arap_gs.SolverError("ARAP: a connected piece has no fixed node"), 3, "the solve failed: ARAP"),
+    (lambda: arap_gs.Cancelled("stopped"), 130, "cancelled"),
+    (lambda: ImportError("arap_gs._refine could not be loaded"), 4, "error: arap_gs._refine could not be loaded"),
+    (lambda: ValueError("bad.ply: truncated"), 2, "error: bad.ply: truncated"),
+    (lambda: OSError("disk full"), 1, "error: disk full"),
+])
+def test_every_engine_error_is_one_line_with_its_status(monkeypatch, capsys, error, status, text):
+    from arap_gs import cli
+    from arap_gs.commands import info
+
+    def failing(args):
+        raise error()
+
+    monkeypatch.setattr(info, "run", failing)
+    assert cli.main(["info", "x.ply"]) == status
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("arap_gs info: ") and text in err

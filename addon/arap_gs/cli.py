@@ -1,9 +1,11 @@
 """Command-line interface: ``python3 -m arap_gs COMMAND ...``.
 
 Each command lives in ``arap_gs/commands/<name>.py`` and provides
-``add_parser(subparsers)`` and ``run(args) -> int``. Bad input (ValueError) is
-reported as one line on stderr with exit status 2; a failed output (OSError)
-with status 1.
+``add_parser(subparsers)`` and ``run(args) -> int``. Every engine error is
+reported as one line on stderr: bad input (ValueError) with exit status 2, a
+failed output (OSError) with 1, a solve that cannot proceed (arap_gs.SolverError)
+with 3, a compiled module that cannot be loaded (ImportError) with 4, an
+interruption (Ctrl-C, arap_gs.Cancelled) with 130.
 """
 
 import argparse
@@ -29,10 +31,21 @@ def build_parser():
 
 
 def main(argv=None):
+    from .native import Cancelled, SolverError
+
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args._run(args) or 0)
+    except SolverError as exc:
+        print(f"arap_gs {args.command}: the solve failed: {exc}", file=sys.stderr)
+        return 3
+    except Cancelled:
+        print(f"arap_gs {args.command}: cancelled", file=sys.stderr)
+        return 130
+    except ImportError as exc:
+        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
+        return 4
     except ValueError as exc:
         print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
         return 2
