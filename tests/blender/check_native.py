@@ -3,6 +3,8 @@ Blender's own PLY importer, adopted as they are (run.py runs this file only wher
 Blender has native splats; the other lanes check that the mesh storage is used)."""
 
 import math
+import os
+import pathlib
 
 import bpy
 import numpy as np
@@ -202,9 +204,6 @@ def test_rest_copy_is_not_drawn_and_goes_with_reset(fresh, data):
 @pytest.fixture
 def spz_file():
     """An SPZ file written by a third-party writer (PlayCanvas splat-transform, on the host, by the lane)."""
-    import os
-    import pathlib
-
     path = os.environ.get("ARAPGS_TEST_SPZ")
     if not path or not pathlib.Path(path).is_file():
         pytest.fail(f"ARAPGS_TEST_SPZ must name an SPZ file (the lane makes one with splat-transform), got {path!r}")
@@ -239,3 +238,24 @@ def test_blender_spz_import_is_adopted_and_deforms(fresh, spz_file, tmp_path, ad
     assert api.reset(obj) is True
     for name, values in before.items():
         np.testing.assert_array_equal(sd.attribute(obj, name), values, err_msg=name)
+
+
+def test_held_out_capture_deforms_and_exports_like_the_cli(fresh, data, tmp_path, addon):
+    """The donut (a real capture no other check edits) as a native splat: export equals the CLI, byte for byte."""
+    import subprocess
+    import sys
+
+    from arap_gs.blender import api
+
+    source = data("donut/donut.ply")
+    obj = api.import_ply(source, axis="Y_UP")
+    obj.arap_gs.nodes = 2048
+    add_handles(obj, radius_fraction=0.25)
+    api.deform(obj)
+    recipe = api.write_recipe(obj, tmp_path / "edit.json")
+    exported = api.export_ply(obj, tmp_path / "edited.ply")
+    cli = tmp_path / "cli.ply"
+    package_parent = str(pathlib.Path(addon.__file__).resolve().parent.parent)
+    subprocess.run([sys.executable, "-m", "arap_gs", "deform", str(source), "--recipe", str(recipe), "-o", str(cli)],
+                   check=True, capture_output=True, env={**os.environ, "PYTHONPATH": package_parent})
+    assert pathlib.Path(exported).read_bytes() == cli.read_bytes()
