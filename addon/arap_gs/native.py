@@ -17,7 +17,7 @@ except ImportError as exc:  # pragma: no cover - exercised by the add-on test wi
     _error = (
         f"The ARAP-GS native engine (arap_gs._core) could not be loaded: {exc}. "
         f"It must be built for Python {sys.version_info.major}.{sys.version_info.minor} "
-        "(run 'bash scripts/setup.sh' in the source tree, or install the add-on zip, which carries the engine for Python 3.11 and 3.13)."
+        "(run 'bash scripts/setup.sh' to build it in the source tree, or install the add-on zip, which carries the engine for Python 3.11 and 3.13)."
     )
 
 

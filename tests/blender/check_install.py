@@ -17,5 +17,6 @@ def test_loaded_from_the_user_folder_when_installed(addon):
 def test_menus_operators_and_panel_are_registered(addon):
     assert hasattr(bpy.ops.arap_gs, "import_ply") and hasattr(bpy.ops.arap_gs, "export_ply")
     assert hasattr(bpy.types, "ARAPGS_PT_main")
-    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    from arap_gs.blender.preferences import preferences
+    prefs = preferences()
     assert prefs.handle_radius > 0

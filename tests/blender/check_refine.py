@@ -79,7 +79,8 @@ def test_scene_cameras_and_operator(fresh, data):
     bpy.context.scene.collection.objects.link(cam)
     cam.location = (0.0, -4.0, 0.5)
     cam.rotation_euler = (np.radians(90), 0, 0)
-    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    from arap_gs.blender.preferences import preferences
+    prefs = preferences()
     prefs.prior, prefs.refine_iterations, prefs.refine_size = "none", 4, 40
     bpy.context.view_layer.objects.active = obj
     before = columns(obj).f_dc.copy()

@@ -118,14 +118,14 @@ def start_refine_then_escape():
 
 def press_escape():
     window, area, regions = view3d()
-    from arap_gs.blender.operators.refine import STATES
+    from arap_gs.blender.ui_state import REFINE_STATES as STATES
 
     RESULTS["state_before_escape"] = STATES.get("Figure")
     window.event_simulate(type="ESC", value="PRESS")
 
 
 def check_escape_restored():
-    from arap_gs.blender.operators.refine import STATES
+    from arap_gs.blender.ui_state import REFINE_STATES as STATES
 
     RESULTS["state_after_escape"] = STATES.get("Figure")
     RESULTS["f_dc_after_escape"] = float(f_dc("Figure").sum())
@@ -143,7 +143,7 @@ def wait_refined():
     changed = float(f_dc("Figure").sum()) != RESULTS["f_dc_before_refine"]
     if not changed and time.monotonic() - RESULTS["refine_started"] < 90:
         return False
-    from arap_gs.blender.operators.refine import STATES
+    from arap_gs.blender.ui_state import REFINE_STATES as STATES
 
     RESULTS["f_dc_after_refine"] = float(f_dc("Figure").sum())
     RESULTS["state_after_refine"] = STATES.get("Figure")
