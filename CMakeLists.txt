@@ -25,6 +25,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 option(ARAPGS_WITH_IMAGES "Build image I/O with OpenImageIO" ON)
 option(ARAPGS_WITH_TORCH "Build the libtorch refinement module" ON)
 option(ARAPGS_BUILD_TESTS "Build the C++ unit tests" ON)
+# _core needs nothing but glibc and OpenMP's runtime, which is copied next to it
+# (native/CMakeLists.txt, docs/platforms.md). OFF: the system's libgomp is used.
+option(ARAPGS_BUNDLE_OPENMP "Copy the compiler's libgomp.so.1 next to the _core module" ON)
 
 # Where the compiled Python modules go: inside the package, next to __init__.py.
 set(ARAPGS_PACKAGE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/addon/arap_gs" CACHE PATH

@@ -11,6 +11,38 @@ function(arapgs_area name)
   target_link_libraries(arapgs_${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 endfunction()
 
+# A module that runs on other Linux systems than the one it was built on (the add-on
+# zip): the C++ runtime and libgcc linked in; only PyInit_* exported (the version
+# script), so a host process's own libstdc++ never binds to the module's copy;
+# unused sections dropped (which also drops libstdc++'s std::random_device and its
+# arc4random, GLIBC_2.36); glibc 2.38's C23 strtol family defined inside
+# (bindings/portable/glibc_c23_strtol.cpp), so a build on Debian 13 still loads on
+# glibc 2.35; OpenMP's runtime found next to the module ($ORIGIN), where
+# ARAPGS_BUNDLE_OPENMP copies the compiler's libgomp.so.1 (of the builds sharing the
+# package folder, the copy needing the oldest glibc is kept). glibc is the only system
+# library left (checked by tests/test_portable_core.py; docs/platforms.md).
+function(arapgs_portable_module target)
+  target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/portable/glibc_c23_strtol.cpp)
+  target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc -Wl,--gc-sections
+                      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map
+                      -Wl,--enable-new-dtags)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
+  set_target_properties(${target} PROPERTIES BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
+  if(ARAPGS_BUNDLE_OPENMP)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.so.1
+                    OUTPUT_VARIABLE _gomp OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(_gomp "${_gomp}" REALPATH)
+    if(NOT EXISTS "${_gomp}")
+      message(FATAL_ERROR "libgomp.so.1 of ${CMAKE_CXX_COMPILER} not found (ARAPGS_BUNDLE_OPENMP)")
+    endif()
+    # Kept only if it asks no newer glibc than a copy another build put there (bundle_library.py).
+    add_custom_command(TARGET ${target} POST_BUILD
+                       COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bundle_library.py
+                               "${_gomp}" "${ARAPGS_PACKAGE_DIR}"
+                       COMMENT "Bundling OpenMP's runtime with ${target}")
+  endif()
+endfunction()
+
 arapgs_area(core)
 arapgs_area(io)
 target_link_libraries(arapgs_io PUBLIC arapgs_core)
@@ -40,6 +72,7 @@ set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+arapgs_portable_module(_core)
 
 # Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared
 # libraries would otherwise load with every `import arap_gs._core`.

@@ -1,14 +1,29 @@
 """Zips the add-on package (see scripts/package.sh); prints the zip's path.
 
-Includes every source file of the package and the compiled ``_core`` modules,
-never caches; checks that the manifest's version equals ``__version__`` and that
-a compiled module is there, and writes the zip through a temporary name.
+    make_addon_zip.py PACKAGE DIST [--abis cp311,cp313]
+
+Includes every source file of the package and the compiled modules of the
+requested Python ABIs (default both: cp311 for Blender 3.4 - 5.0, cp313 for
+5.1+), never caches. Refuses a zip that lacks a requested ABI's ``_core``; a
+zip for one ABI only is made by naming it (``--abis cp311``), and the output
+says so. Checks that the manifest's version equals ``__version__`` and that
+every ``_core`` needs no system library but glibc and files bundled in the zip
+(libgomp.so.1), and writes the zip through a temporary name.
 """
 
+import argparse
 import os
 import re
 import sys
 import zipfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from elf_info import GLIBC_LIBRARIES, ElfInfo  # noqa: E402
+
+ABIS = {"cp311": "Python 3.11: Blender 3.4 (Debian 12) and the official 4.1 - 5.0",
+        "cp313": "Python 3.13: the official Blender 5.1+"}
+COMPILED = re.compile(r"^_\w+\.cpython-(\d+)-x86_64-linux-gnu\.so$")
 
 
 def package_version(package):
@@ -21,22 +36,52 @@ def manifest_version(package):
     return re.search(r'^version = "([^"]+)"', text, re.M).group(1)
 
 
-def package_files(package):
+def package_files(package, abis):
+    """Every file of the package but caches and the compiled modules of other ABIs."""
     for folder, dirs, files in os.walk(package):
         dirs[:] = sorted(d for d in dirs if d != "__pycache__")
         for name in sorted(files):
-            if not name.endswith((".pyc", ".pyo")):
-                yield os.path.join(folder, name)
+            compiled = COMPILED.match(name)
+            if name.endswith((".pyc", ".pyo")) or (compiled and f"cp{compiled.group(1)}" not in abis):
+                continue
+            yield os.path.join(folder, name)
 
 
-def main(package, dist):
+def check_engine(package, files, abis):
+    """Exits unless each ABI has its _core and every _core's libraries are glibc or in the zip."""
+    names = {os.path.basename(f) for f in files if os.path.dirname(f) == package}
+    for abi in abis:
+        core = f"_core.cpython-{abi[2:]}-x86_64-linux-gnu.so"
+        if core not in names:
+            how = "bash scripts/setup.sh" if abi == "cp311" else "/usr/bin/python3 scripts/lanes/build_cp313.py"
+            sys.exit(f"make_addon_zip: no compiled {core} in {package} ({ABIS[abi]}); build it ({how}), "
+                     f"or name the ABIs this zip is for (--abis {','.join(a for a in abis if a != abi) or 'cp311'})")
+        info = ElfInfo(os.path.join(package, core))
+        foreign = [lib for lib in info.needed if lib not in GLIBC_LIBRARIES and lib not in names]
+        if foreign:
+            sys.exit(f"make_addon_zip: {core} needs {', '.join(foreign)}, which is neither glibc nor in the "
+                     f"package (bundled files must sit next to it; see docs/platforms.md)")
+        yield abi, info.glibc_minimum()
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description="Zips the ARAP-GS add-on package.")
+    parser.add_argument("package")
+    parser.add_argument("dist")
+    parser.add_argument("--abis", default="cp311,cp313",
+                        help="comma-separated Python ABIs the zip is for (default: cp311,cp313)")
+    options = parser.parse_args(argv)
+    abis = [a for a in options.abis.split(",") if a]
+    unknown = [a for a in abis if a not in ABIS]
+    if unknown or not abis:
+        sys.exit(f"make_addon_zip: unknown ABI {', '.join(unknown) or '(none)'}; known: {', '.join(ABIS)}")
+    package, dist = options.package, options.dist
     version = package_version(package)
     if manifest_version(package) != version:
         sys.exit(f"make_addon_zip: blender_manifest.toml has version {manifest_version(package)}, "
                  f"__init__.py has {version}")
-    files = list(package_files(package))
-    if not any(re.match(r"_core\..*\.so$", os.path.basename(f)) for f in files):
-        sys.exit(f"make_addon_zip: no compiled _core*.so in {package}; build first (bash scripts/setup.sh)")
+    files = list(package_files(package, abis))
+    minimums = dict(check_engine(package, files, abis))
     os.makedirs(dist, exist_ok=True)
     target = os.path.join(dist, f"arap_gs-{version}-linux-x86_64.zip")
     temporary = target + ".tmp"
@@ -44,8 +89,13 @@ def main(package, dist):
         for path in files:
             z.write(path, os.path.join("arap_gs", os.path.relpath(path, package)))
     os.replace(temporary, target)
+    for abi in abis:
+        print(f"make_addon_zip: {abi} ({ABIS[abi]}), _core needs glibc >= {minimums[abi]}", file=sys.stderr)
+    if len(abis) < len(ABIS):
+        print(f"make_addon_zip: note: this zip carries only {', '.join(abis)} (asked for with --abis)",
+              file=sys.stderr)
     print(target)
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:3])
+    main(sys.argv[1:])

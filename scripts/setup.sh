@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages in scripts/packages.txt that are missing, then
-# configures and builds the engine. Quick when everything is already there.
+# configures and builds the engine (for Debian 12's Python 3.11; the Python 3.13 build
+# is scripts/lanes/build_cp313.py). Quick when everything is already there.
 # Source it (". scripts/setup.sh") or run it; needs root for apt-get on a fresh machine.
 set -euo pipefail
 ARAPGS_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -96,7 +97,10 @@ arapgs_fetch_models() {
   arapgs_fetch_splat_transform "$cache"
 }
 
-arapgs_install_packages
-arapgs_build
-arapgs_fetch_models
 export PYTHONPATH="$ARAPGS_ROOT/addon${PYTHONPATH:+:$PYTHONPATH}"
+# ARAPGS_SETUP_STEPS=none defines the functions only (scripts/test.sh runs them itself).
+if [ "${ARAPGS_SETUP_STEPS:-all}" = all ]; then
+  arapgs_install_packages
+  arapgs_build
+  arapgs_fetch_models
+fi

@@ -2,6 +2,7 @@
 
 import os
 import pathlib
+import subprocess
 import sys
 
 import pytest
@@ -27,3 +28,12 @@ def standard_data_files():
 @pytest.fixture
 def tmp(tmp_path):
     return tmp_path
+
+
+@pytest.fixture(scope="session")
+def addon_zip():
+    """The add-on zip as scripts/package.sh makes it from what is built (both Python ABIs)."""
+    proc = subprocess.run(["bash", str(ROOT / "scripts" / "package.sh"), "--no-build"], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return pathlib.Path(proc.stdout.strip().splitlines()[-1])

@@ -1,6 +1,7 @@
 """The add-on zip that scripts/package.sh builds."""
 
 import re
+import shutil
 import subprocess
 import zipfile
 
@@ -8,25 +9,78 @@ import arap_gs
 from conftest import ROOT
 
 
-def test_zip_holds_package_engine_and_both_manifests(tmp_path):
-    proc = subprocess.run(["bash", str(ROOT / "scripts" / "package.sh"), "--no-build"], capture_output=True,
+def package(*args):
+    return subprocess.run(["bash", str(ROOT / "scripts" / "package.sh"), "--no-build", *args], capture_output=True,
                           text=True, timeout=120)
+
+
+def test_zip_holds_package_engine_and_both_manifests(tmp_path):
+    proc = package()
     assert proc.returncode == 0, proc.stderr
     path = proc.stdout.strip().splitlines()[-1]
     assert path.endswith(f"dist/arap_gs-{arap_gs.__version__}-linux-x86_64.zip")
     names = zipfile.ZipFile(path).namelist()
     assert all(n.startswith("arap_gs/") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
-    assert any(re.fullmatch(r"arap_gs/_core\.cpython-311-x86_64-linux-gnu\.so", n) for n in names)
-    for built in (ROOT / "addon" / "arap_gs").glob("_refine*.so"):  # the refinement module, when built
+    # Both Python ABIs side by side (3.11: Blender 3.4 - 5.0; 3.13: 5.1+), and OpenMP's runtime.
+    for abi in ("311", "313"):
+        assert f"arap_gs/_core.cpython-{abi}-x86_64-linux-gnu.so" in names
+        assert re.search(rf"cp{abi} .*_core needs glibc >= 2\.\d+", proc.stderr), proc.stderr
+    assert "arap_gs/libgomp.so.1" in names
+    for built in (ROOT / "addon" / "arap_gs").glob("_*.cpython-*.so"):  # _image and _refine, when built
         assert f"arap_gs/{built.name}" in names
     for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py"):
         assert required in names
     manifest = zipfile.ZipFile(path).read("arap_gs/blender_manifest.toml").decode()
     assert f'version = "{arap_gs.__version__}"' in manifest
     assert re.search(r'^blender_version_min = "4\.2\.0"', manifest, re.M)
+    # No maximum: 5.2+ must not refuse the extension (the engine for 3.13 is inside).
+    assert not re.search(r"^blender_version_max", manifest, re.M)
     assert arap_gs.bl_info["blender"] == (3, 4, 0)
     assert arap_gs.bl_info["version"] == tuple(int(v) for v in arap_gs.__version__.split("."))
+
+
+def fake_package(tmp_path, abis):
+    package = tmp_path / "arap_gs"
+    package.mkdir()
+    (package / "__init__.py").write_text('__version__ = "1.2.3"\n')
+    (package / "blender_manifest.toml").write_text('version = "1.2.3"\n')
+    for abi in abis:  # a real module, so that its libraries can be read
+        for source in (ROOT / "addon" / "arap_gs").glob(f"_*.cpython-{abi}-x86_64-linux-gnu.so"):
+            shutil.copyfile(source, package / source.name)
+    shutil.copyfile(ROOT / "addon" / "arap_gs" / "libgomp.so.1", package / "libgomp.so.1")
+    return package
+
+
+def make_zip(package, *args):
+    return subprocess.run(["/usr/bin/python3", str(ROOT / "scripts" / "make_addon_zip.py"), str(package),
+                           str(package.parent / "dist"), *args], capture_output=True, text=True)
+
+
+def test_a_zip_missing_an_abi_is_refused_unless_asked_for(tmp_path):
+    package = fake_package(tmp_path, ["311"])
+    proc = make_zip(package)
+    assert proc.returncode != 0 and "no compiled _core.cpython-313" in proc.stderr and "--abis cp311" in proc.stderr
+    proc = make_zip(package, "--abis", "cp311")
+    assert proc.returncode == 0, proc.stderr
+    assert "carries only cp311" in proc.stderr
+    names = zipfile.ZipFile(proc.stdout.strip()).namelist()
+    assert "arap_gs/_core.cpython-311-x86_64-linux-gnu.so" in names
+
+
+def test_a_one_abi_zip_leaves_the_other_abi_out(tmp_path):
+    package = fake_package(tmp_path, ["311", "313"])
+    proc = make_zip(package, "--abis", "cp313")
+    assert proc.returncode == 0, proc.stderr
+    names = zipfile.ZipFile(proc.stdout.strip()).namelist()
+    assert not any("cpython-311" in n for n in names) and "arap_gs/_core.cpython-313-x86_64-linux-gnu.so" in names
+
+
+def test_a_core_needing_an_unbundled_library_is_refused(tmp_path):
+    package = fake_package(tmp_path, ["311", "313"])
+    (package / "libgomp.so.1").unlink()
+    proc = make_zip(package)
+    assert proc.returncode != 0 and "needs libgomp.so.1" in proc.stderr
 
 
 def test_version_mismatch_is_refused(tmp_path):

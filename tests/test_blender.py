@@ -1,8 +1,10 @@
 """The Blender add-on in Debian's real Blender, run from plain pytest.
 
 Each test starts Blender in background mode with a fresh user folder
-(BLENDER_USER_SCRIPTS / BLENDER_USER_CONFIG in a temporary directory) and runs
-tests/blender/run.py, which runs pytest inside Blender on tests/blender/check_*.py.
+(BLENDER_USER_SCRIPTS / BLENDER_USER_CONFIG in a temporary directory). The
+installed zip's in-Blender checks (tests/blender/check_*.py) run in every
+Blender lane, this one included: tests/test_blender_lanes.py. Here: the add-on
+without its engine, the sample scene, and a real window.
 """
 
 import json
@@ -37,24 +39,6 @@ def run_checks(tmp_path, loader, checks, timeout=300, **env):
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output[-8000:]
     return output
-
-
-@pytest.fixture(scope="module")
-def addon_zip():
-    proc = subprocess.run(["bash", str(ROOT / "scripts" / "package.sh"), "--no-build"], capture_output=True,
-                          text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    return pathlib.Path(proc.stdout.strip().splitlines()[-1])
-
-
-# Every tests/blender/check_*.py but check_no_native.py (run.py's default set).
-IN_BLENDER_CHECKS = sorted(p.name for p in CHECKS.glob("check_*.py") if p.name != "check_no_native.py")
-
-
-def test_installed_zip_in_blender(tmp_path, addon_zip):
-    output = run_checks(tmp_path, ["--install-zip", str(addon_zip)], IN_BLENDER_CHECKS,
-                        ARAPGS_EXPECT_INSTALLED="1")
-    assert " passed" in output and "failed" not in output
 
 
 def test_addon_registers_without_native_module(tmp_path):

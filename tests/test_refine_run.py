@@ -246,6 +246,9 @@ def test_ctrl_c_stops_a_run_without_a_progress_callback(tmp_path):
     script.write_text(
         f"import sys\nsys.path[:0] = [{os.path.dirname(os.path.dirname(arap_gs.__file__))!r}, "
         f"{os.path.dirname(__file__)!r}]\n"
+        # A shell that starts the suite in the background ignores SIGINT, and a child that inherits
+        # SIG_IGN never raises KeyboardInterrupt: the script takes Python's default handler back.
+        "import signal\nsignal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "import arap_gs\nfrom refine_scenes import object_on_ground, orbit, stretched\n"
         "o = object_on_ground(); d = stretched(o); cams = orbit(d, o, count=4, size=48)\n"
         "print('started', flush=True)\n"

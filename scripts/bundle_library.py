@@ -1,0 +1,43 @@
+"""Copies a shared library into the package, next to the modules that load it through $ORIGIN.
+
+    python3 scripts/bundle_library.py LIBRARY PACKAGE_DIR      (run by CMake after linking _core)
+
+Several builds share one package folder (cp311 on Debian 12, cp313 on Debian 13), and
+each would bundle its own compiler's libgomp.so.1 under the same name. The copy kept
+is the one that asks the least of glibc, so that the package runs wherever its modules
+do: a library needing a newer glibc than the one already there is not copied (Debian
+13's libgomp needs GLIBC_2.38, Debian 12's 2.34; docs/platforms.md).
+"""
+
+import os
+import shutil
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from elf_info import ElfInfo, version_key  # noqa: E402
+
+
+def glibc_key(path):
+    return version_key(ElfInfo(path).glibc_minimum() or "0")
+
+
+def bundle(library, package_dir):
+    """Copies library to PACKAGE_DIR/<its SONAME> (libgomp.so.1), unless the rule above keeps the copy there."""
+    target = os.path.join(package_dir, ElfInfo(library).soname or os.path.basename(library))
+    if os.path.exists(target):
+        if glibc_key(library) > glibc_key(target):
+            print(f"bundle_library: kept {target} (needs glibc >= {ElfInfo(target).glibc_minimum()}; "
+                  f"{library} needs {ElfInfo(library).glibc_minimum()})")
+            return
+        with open(library, "rb") as a, open(target, "rb") as b:
+            if a.read() == b.read():
+                return
+    temporary = target + ".tmp"
+    shutil.copyfile(library, temporary)
+    os.replace(temporary, target)
+    print(f"bundle_library: {library} -> {target}")
+
+
+if __name__ == "__main__":
+    bundle(os.path.realpath(sys.argv[1]), sys.argv[2])

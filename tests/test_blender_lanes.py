@@ -1,0 +1,129 @@
+"""The add-on zip in every Blender lane of scripts/lanes/lanes.json.
+
+Each lane with ``checks: all`` installs the built zip into a fresh user folder
+(as an extension in 4.2+, with the legacy installer in 3.4), enables it and runs
+tests/blender/check_*.py inside that Blender (tests/blender/run.py's default set;
+an SPZ file made with splat-transform is given as ARAPGS_TEST_SPZ). The lane
+``bpy-5.3.1-clean`` runs tests/blender/portable_session.py in a Debian 13 root
+without compilers, libtorch or OpenImageIO: the zip alone must deform there.
+A lane that is not prepared fails with the reason (scripts/lanes/prepare.py,
+which scripts/test.sh runs, prepares them). See docs/platforms.md.
+"""
+
+import json
+import re
+import shutil
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, data_file
+
+sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
+import launch  # noqa: E402
+import table  # noqa: E402
+
+CHECKS = ROOT / "tests" / "blender"
+RUN = CHECKS / "run.py"
+LANES = table.lanes()
+
+
+def ready(lane):
+    problem = lane.problem()
+    if problem:
+        pytest.fail(f"lane {lane.id} cannot run: {problem}", pytrace=False)
+
+
+def summary_of(output):
+    """The inner pytest's last line ("3 failed, 39 passed in 20.1s") and its failing tests."""
+    lines = [line for line in output.splitlines() if re.search(r"\d+ (passed|failed|error)", line)]
+    failing = [name.rsplit("/", 1)[-1] for name in re.findall(r"^(?:FAILED|ERROR) (\S+)", output, re.M)]
+    return (lines[-1].strip("= ") if lines else "no pytest summary"), failing
+
+
+@pytest.mark.parametrize("lane", [lane for lane in LANES if lane.checks == "all"], ids=lambda lane: lane.id)
+def test_in_blender_checks(lane, addon_zip, tmp_path):
+    ready(lane)
+    zip_copy = tmp_path / addon_zip.name  # inside the work folder, which a root lane sees at the same path
+    shutil.copyfile(addon_zip, zip_copy)
+    legacy = lane.install == "legacy"
+    # No test named: run.py's default set (every check but check_no_native.py; check_native.py only
+    # where Blender has its own splat objects).
+    args = ["--install-zip" if legacy else "--install-extension", zip_copy, "--basetemp", tmp_path / "inner"]
+    env = {**launch.check_inputs(tmp_path), **({"ARAPGS_EXPECT_INSTALLED": "1"} if legacy else {})}
+    proc = launch.run(lane, RUN, args, tmp_path, env=env, timeout=1500)
+    output = proc.stdout
+    summary, failing = summary_of(output)
+    print(f"lane {lane.id} (Blender {lane.blender}, Python {lane.python}): {summary}")
+    assert proc.returncode == 0, (f"lane {lane.id}: {summary}; failing: {', '.join(failing) or '-'}\n"
+                                  f"{output[-12000:]}")
+    installed = launch.user_env(tmp_path)["BLENDER_USER_SCRIPTS"] + "/addons/arap_gs/" if legacy else \
+        launch.user_env(tmp_path)["BLENDER_USER_EXTENSIONS"] + "/user_default/arap_gs/"
+    assert f"run.py: add-on loaded from {installed}__init__.py" in output, output[-3000:]
+    assert " passed" in summary and "failed" not in summary
+
+
+PORTABLE = [lane for lane in LANES if lane.checks == "portable"]
+
+
+@pytest.fixture(scope="module", params=PORTABLE, ids=lambda lane: lane.id)
+def portable_run(request, addon_zip, tmp_path_factory):
+    """portable_session.py's results in the lane, and its output folder."""
+    lane = request.param
+    ready(lane)
+    work = tmp_path_factory.mktemp(lane.id)
+    zip_copy = work / addon_zip.name
+    shutil.copyfile(addon_zip, zip_copy)
+    out = work / "out"
+    proc = launch.run(lane, CHECKS / "portable_session.py", [zip_copy, out], work, timeout=600)
+    results_file = out / "results.json"
+    assert results_file.is_file(), f"lane {lane.id}: no results\n{proc.stdout[-8000:]}"
+    results = json.loads(results_file.read_text())
+    assert "error" not in results, f"lane {lane.id}: {results['error']}"
+    return lane, results, out
+
+
+def step(results, name):
+    assert "error" not in results[name], f"step {name} failed:\n{results[name]['error']}"
+    return results[name]
+
+
+def test_clean_root_has_no_build_tools_or_optional_libraries(portable_run):
+    lane = portable_run[0]
+    for absent in ("usr/bin/g++", "usr/bin/cmake", "usr/include/torch", "usr/include/OpenImageIO"):
+        assert not (lane.root / absent).exists(), f"{absent} in the clean root {lane.root}"
+    for library in ("libtorch_cpu.so*", "libOpenImageIO.so*", "libgomp.so*"):
+        assert not list((lane.root / "usr" / "lib" / "x86_64-linux-gnu").glob(library)), library
+
+
+def test_engine_runs_from_the_zip_alone(portable_run):
+    import arap_gs
+
+    lane, results, out = portable_run
+    engine = step(results, "engine")
+    assert engine["core"].endswith(f"/arap_gs/_core.cpython-{lane.abi[2:]}-x86_64-linux-gnu.so")
+    # OpenMP's runtime is the copy in the zip: the clean root has none of its own.
+    assert engine["openmp"] == [engine["core"].rsplit("/", 1)[0] + "/libgomp.so.1"]
+    recipe = arap_gs.load_recipe(out / "engine_recipe.json")
+    expected, _ = arap_gs.deform(arap_gs.load_ply(data_file("playbot/playbot_lod5.ply")), recipe)
+    edited = arap_gs.load_ply(out / "engine_edited.ply")
+    # Another compiler (GCC 14 against GCC 12 here) may round differently: equal to float precision.
+    np.testing.assert_allclose(edited.means, expected.means, rtol=0, atol=1e-5)
+    np.testing.assert_allclose(edited.rotations, expected.rotations, rtol=0, atol=1e-5)
+
+
+def test_addon_deforms_and_exports_from_the_zip_alone(portable_run):
+    import arap_gs
+
+    _, results, out = portable_run
+    assert step(results, "addon")["moved_gaussians"] > 100
+    recipe = arap_gs.load_recipe(out / "addon_recipe.json")
+    expected, _ = arap_gs.deform(arap_gs.load_ply(data_file("playbot/playbot_lod5.ply")), recipe)
+    np.testing.assert_allclose(arap_gs.load_ply(out / "addon_edited.ply").means, expected.means, rtol=0, atol=1e-5)
+
+
+def test_missing_libraries_are_reported(portable_run):
+    missing = step(portable_run[1], "missing")
+    assert "libOpenImageIO" in missing["image_io_error"], missing
+    assert missing["refine_error"] and "libtorch" in missing["refine_error"], missing
