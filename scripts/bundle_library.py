@@ -13,9 +13,9 @@ import os
 import shutil
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "addon"))
 
-from elf_info import ElfInfo, version_key  # noqa: E402
+from arap_gs.elf_info import ElfInfo, version_key  # noqa: E402
 
 
 def glibc_key(path):

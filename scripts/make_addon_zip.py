@@ -17,9 +17,9 @@ import re
 import sys
 import zipfile
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "addon"))
 
-from elf_info import GLIBC_LIBRARIES, ElfInfo  # noqa: E402
+from arap_gs.elf_info import GLIBC_LIBRARIES, ElfInfo  # noqa: E402
 
 ABIS = {"cp311": "Python 3.11: Blender 3.4 (Debian 12) and the official 4.1 - 5.0",
         "cp313": "Python 3.13: the official Blender 5.1+"}

@@ -127,3 +127,8 @@ def test_missing_libraries_are_reported(portable_run):
     missing = step(portable_run[1], "missing")
     assert "libOpenImageIO" in missing["image_io_error"], missing
     assert missing["refine_error"] and "libtorch" in missing["refine_error"], missing
+    # The panel's text, predicted from the ELF headers, names each library and its Debian package.
+    predicted = missing["capabilities"]
+    assert sorted(predicted) == ["image I/O", "refinement"], predicted
+    assert "libOpenImageIO.so.2.5" in predicted["image I/O"] and "libopenimageio2.5" in predicted["image I/O"]
+    assert "libtorch_cpu.so.2.6" in predicted["refinement"] and "libtorch2.6" in predicted["refinement"]

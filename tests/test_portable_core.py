@@ -15,9 +15,8 @@ import pytest
 
 from conftest import ROOT
 
-sys.path.insert(0, str(ROOT / "scripts"))
 sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
-from elf_info import GLIBC_LIBRARIES, ElfInfo, version_key  # noqa: E402
+from arap_gs.elf_info import GLIBC_LIBRARIES, ElfInfo, version_key  # noqa: E402
 
 PACKAGE = ROOT / "addon" / "arap_gs"
 CORES = sorted(PACKAGE.glob("_core.cpython-*.so"))

@@ -20,3 +20,12 @@ def test_menus_operators_and_panel_are_registered(addon):
     from arap_gs.blender.preferences import preferences
     prefs = preferences()
     assert prefs.handle_radius > 0
+
+
+def test_optional_capabilities_are_available_where_their_libraries_are(addon):
+    """Every lane but the clean one has OpenImageIO and libtorch: nothing is reported missing."""
+    import importlib
+
+    capabilities = importlib.import_module(addon.__name__ + ".capabilities")
+    assert capabilities.problems() == {}
+    assert capabilities.module_file("_core") == addon.native.core().__file__

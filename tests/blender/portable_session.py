@@ -10,7 +10,8 @@ step (a failing step records its error and the rest still run):
   loaded and the OpenMP runtime the process mapped;
 - ``addon``: what an artist does: import the PLY, an anchor and a drag handle,
   move the drag, Deform, write the recipe, export;
-- ``missing``: what image I/O and refinement say without their libraries.
+- ``missing``: what image I/O and refinement say without their libraries (predicted by
+  arap_gs.capabilities, then from the failed loads).
 
 Plain Python, no pytest: the clean machine has none. The outer test compares the
 exported files with the engine of the machine that runs it.
@@ -68,10 +69,14 @@ def addon_step(pkg, data, out):
 
 
 def missing_step(pkg, data, out):
+    import importlib
+
     import arap_gs.images
     import arap_gs.native
 
-    result = {"image_io_error": arap_gs.images.image_io_error()}
+    # What the panel shows, read from the modules' headers before anything tries to load them.
+    predicted = importlib.import_module(pkg.__name__ + ".capabilities").problems()
+    result = {"capabilities": predicted, "image_io_error": arap_gs.images.image_io_error()}
     try:
         arap_gs.native.refine_core()
         result["refine_error"] = None

@@ -6,7 +6,7 @@ import textwrap
 
 import bpy
 
-from .. import native
+from .. import capabilities, native
 from .adapter import handles as ah
 from .adapter import splat_object as so
 from .selection import active_splat
@@ -108,12 +108,15 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
+        missing = capabilities.problem("refinement")
         row = layout.row(align=True)
-        row.enabled = so.has_rest_copies(splat)
+        row.enabled = so.has_rest_copies(splat) and missing is None
         running = REFINE_STATES.get(splat.name) == "running"
         row.operator("arap_gs.refine", text="Refining... (Esc)" if running else "Refine",
                      icon="SHADERFX").cameras = "ORBIT"
         row.operator("arap_gs.refine", text="", icon="CAMERA_DATA").cameras = "SCENE"
+        if missing is not None:
+            draw_wrapped(layout.box(), missing, icon="INFO")
         column = layout.column(align=True)
         for name in ("nodes", "k", "k_interp", "iterations", "seed"):
             column.prop(s, name)
@@ -125,6 +128,11 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
             layout.prop(s, "region_max")
         layout.operator("arap_gs.write_recipe", icon="TEXT")
         draw_report(layout, s.last_report, so.has_rest_copies(splat))
+
+
+def draw_wrapped(layout, text, icon="NONE", width=38):
+    for i, line in enumerate(textwrap.wrap(text, width)):
+        layout.label(text=line, icon=icon if i == 0 else "BLANK1")
 
 
 def draw_report(layout, text, edited):

@@ -60,10 +60,16 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
         from .. import native
 
         layout = self.layout
+        from .. import capabilities
+
         if not native.native_available():
             box = layout.box()
             box.alert = True
             for line in _wrap(native.native_error(), 90):
+                box.label(text=line)
+        for problem in capabilities.problems().values():
+            box = layout.box()
+            for line in _wrap(problem, 90):
                 box.label(text=line)
         layout.prop(self, "default_quality")
         layout.prop(self, "handle_radius")

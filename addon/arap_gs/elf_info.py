@@ -2,8 +2,9 @@
 symbol versions it requires (e.g. GLIBC_2.35), read from the ELF file itself.
 
 Only 64-bit little-endian ELF files (x86-64 Linux) are read. Used by
-make_addon_zip.py (a zip whose _core needs more than glibc is refused) and by
-tests/test_portable_core.py. ``python3 scripts/elf_info.py FILE...`` prints them.
+arap_gs.capabilities (which libraries an optional module lacks), by
+scripts/make_addon_zip.py (a zip whose _core needs more than glibc is refused) and by
+tests/test_portable_core.py. ``python3 -m arap_gs.elf_info FILE...`` prints them.
 """
 
 import struct
