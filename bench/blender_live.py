@@ -108,6 +108,8 @@ def measure(api, live, arap_gs, n, steps):
 
 def main():
     args = parse()
+    if os.environ.get("ARAPGS_ADDON_PATH"):  # a source tree's addon/ folder (bench/blender_live_lanes.py)
+        sys.path.insert(0, os.environ["ARAPGS_ADDON_PATH"])
     if addon_utils.enable("arap_gs", default_set=True) is None:
         sys.exit("blender_live.py: the arap_gs add-on is not installed (or run with PYTHONPATH=addon)")
     import arap_gs

@@ -61,7 +61,14 @@ class LiveSolver:
         self.recipe = recipe
         self.live = Deformer(self.rest, live_recipe(recipe, live_nodes, live_iterations))
         self.out = self.rest.copy()
+        self._release_out = None
         self.timings = {}
+
+    def release_out(self):
+        """The scene release jobs write into (made once: a copy of a large scene takes a while)."""
+        if self._release_out is None:
+            self._release_out = self.rest.copy()
+        return self._release_out
 
     def matches(self, obj, live_nodes, live_iterations):
         return (self.token == so.settings(obj).edit_token
@@ -95,7 +102,7 @@ class ReleaseJob:
 
     def __init__(self, solver, handles, moved):
         self.solver, self.handles, self.moved = solver, handles, moved
-        self.out = solver.rest.copy()
+        self.out = solver.release_out()  # one job per object at a time: the buffer is free
         self.error, self.deformer = None, None
         self._cancel = threading.Event()
         self._thread = threading.Thread(target=self._run, name="arap_gs live release", daemon=True)
