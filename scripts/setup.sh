@@ -62,27 +62,18 @@ arapgs_fetch_esrgan() {
   rm -rf "$tmp"
 }
 
-arapgs_fetch_tfjs() {
-  local dir="$1/tfjs"
-  [ -f "$dir/node_modules/@tensorflow/tfjs/package.json" ] && return 0
+# Installs one pinned npm package into its own folder of the cache: arapgs_npm_tool DIR PACKAGE VERSION.
+arapgs_npm_tool() {
+  local dir="$1" package="$2" version="$3"
+  [ -f "$dir/node_modules/$package/package.json" ] && return 0
   mkdir -p "$dir"
-  (cd "$dir" && npm install --silent --no-audit --no-fund --ignore-scripts --no-save \
-      "@tensorflow/tfjs@$ARAPGS_TFJS_VERSION" >&2) ||
-    echo "setup: warning: could not install @tensorflow/tfjs into $dir (offline?)" >&2
+  (cd "$dir" && npm install --silent --no-audit --no-fund --ignore-scripts --no-save "$package@$version" >&2) ||
+    echo "setup: warning: could not install $package into $dir (offline?)" >&2
 }
 
 # PlayCanvas splat-transform, the third-party reader/writer of SPZ, SOG, compressed PLY and
 # .splat that the tests use to make and check those files (npm, pinned; 2.x runs on Node 18+).
 ARAPGS_SPLAT_TRANSFORM_VERSION=2.7.1
-
-arapgs_fetch_splat_transform() {
-  local dir="$1/splat-transform"
-  [ -f "$dir/node_modules/@playcanvas/splat-transform/package.json" ] && return 0
-  mkdir -p "$dir"
-  (cd "$dir" && npm install --silent --no-audit --no-fund --ignore-scripts --no-save \
-      "@playcanvas/splat-transform@$ARAPGS_SPLAT_TRANSFORM_VERSION" >&2) ||
-    echo "setup: warning: could not install @playcanvas/splat-transform into $dir (offline?)" >&2
-}
 
 arapgs_fetch_models() {
   local cache="${ARAPGS_MODEL_CACHE:-$ARAPGS_ROOT/.cache/models}" size
@@ -93,8 +84,8 @@ arapgs_fetch_models() {
   fi
   mkdir -p "$cache"
   for size in slim medium thick; do arapgs_fetch_esrgan "$cache" "$size"; done
-  arapgs_fetch_tfjs "$cache"
-  arapgs_fetch_splat_transform "$cache"
+  arapgs_npm_tool "$cache/tfjs" @tensorflow/tfjs "$ARAPGS_TFJS_VERSION"
+  arapgs_npm_tool "$cache/splat-transform" @playcanvas/splat-transform "$ARAPGS_SPLAT_TRANSFORM_VERSION"
 }
 
 export PYTHONPATH="$ARAPGS_ROOT/addon${PYTHONPATH:+:$PYTHONPATH}"

@@ -16,9 +16,9 @@ from ...bridge import columns as cols
 from ...bridge import display as disp
 from ...bridge import layout as lay
 from .. import compat
+from . import attributes
+from .attributes import write_attribute
 
-_VALUE_KEY = {"FLOAT": "value", "INT": "value", "INT8": "value", "FLOAT_VECTOR": "vector",
-              "FLOAT_COLOR": "color"}
 # Scene fields whose change the display attributes follow.
 _DISPLAYED = {"f_dc", "opacity", "log_scales", "rotations"}
 
@@ -42,23 +42,10 @@ def count(data):
 # --- attribute access ------------------------------------------------------------------------
 
 
-def write_attribute(mesh, name, data_type, values):
-    """Creates or replaces a point attribute and fills it from a contiguous array."""
-    attr = mesh.attributes.get(name)
-    if attr is not None and (attr.data_type != data_type or attr.domain != "POINT"):
-        mesh.attributes.remove(attr)
-        attr = None
-    if attr is None:
-        attr = mesh.attributes.new(name, data_type, "POINT")
-    attr.data.foreach_set(_VALUE_KEY[data_type], np.ascontiguousarray(values).reshape(-1))
-
-
 def read_attribute(mesh, name, buffer):
-    """Fills ``buffer`` (flat, the attribute's storage dtype) from a point attribute."""
-    attr = mesh.attributes.get(name)
-    if attr is None:
+    """Fills ``buffer`` (flat, the attribute's storage dtype) from a point attribute; ValueError if missing."""
+    if not attributes.read_attribute(mesh, name, buffer):
         raise ValueError(f"splat mesh {mesh.name!r} has no attribute {name!r}")
-    attr.data.foreach_get(_VALUE_KEY[attr.data_type], buffer)
     return buffer
 
 

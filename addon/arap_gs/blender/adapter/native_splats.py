@@ -26,6 +26,7 @@ import numpy as np
 from ... import splat_attributes as sa
 from ...bridge import columns as cols
 from ...bridge import layout as lay
+from .attributes import VALUE_KEY, read_attribute, write_attribute
 
 BASE, EXACT_ROTATION, EXACT_LOG_SCALE, EXACT_OPACITY, NORMAL = (
     "radiance:base", "arapgs_rotation", "arapgs_log_scale", "arapgs_opacity", "arapgs_normal")
@@ -40,8 +41,6 @@ _TYPES = {
     EXACT_OPACITY: ("FLOAT", 1, "value"),
     NORMAL: ("FLOAT_VECTOR", 3, "vector"),
 }
-_KEYS = {"FLOAT": "value", "INT": "value", "INT8": "value", "FLOAT_VECTOR": "vector", "FLOAT4": "vector",
-         "QUATERNION": "value"}
 # What Blender draws for a missing built-in (draw_cache_impl_gsplat.cc).
 _DEFAULTS = {"scale": (1e-3, 1e-3, 1e-3), "rotation": (0.0, 0.0, 0.0, 1.0), BASE: (0.0, 0.0, 0.0, 0.5)}
 # The buffer name of arap_gs.splat_attributes for each attribute.
@@ -111,26 +110,6 @@ def _type_of(name):
 
 
 # --- attribute access ------------------------------------------------------------------------
-
-
-def write_attribute(data, name, data_type, values):
-    """Creates (or replaces, when its type differs) a point attribute and fills it."""
-    attr = data.attributes.get(name)
-    if attr is not None and (attr.data_type != data_type or attr.domain != "POINT"):
-        data.attributes.remove(attr)
-        attr = None
-    if attr is None:
-        attr = data.attributes.new(name, data_type, "POINT")
-    attr.data.foreach_set(_KEYS[data_type], np.ascontiguousarray(values).reshape(-1))
-
-
-def read_attribute(data, name, out):
-    """Fills the float32 array ``out`` from a point attribute; False when there is none."""
-    attr = data.attributes.get(name)
-    if attr is None:
-        return False
-    attr.data.foreach_get(_KEYS[attr.data_type], out.reshape(-1))
-    return True
 
 
 def read_positions(data):
@@ -260,7 +239,7 @@ def read_scene(data, record, rest=None):
         if attr is None:
             raise ValueError(f"splat object data {data.name!r} has no attribute {name!r} (a property of its source)")
         buffer = lay.storage_buffer(scene.count, ply_type)
-        attr.data.foreach_get(_KEYS[attr.data_type], buffer)
+        attr.data.foreach_get(VALUE_KEY[attr.data_type], buffer)
         scene.set_extra(name, lay.from_storage(buffer, ply_type))
     warnings = [f"{count_:,} Gaussians' {what} changed in Blender since import: read from Blender's values"
                 for what, count_ in (("rotations", ignored["rotation"]), ("scales", ignored["log_scale"]),
@@ -278,7 +257,7 @@ def _copy_attribute(source, target, name):
     data_type = attr.data_type
     width = 4 if data_type in ("FLOAT4", "QUATERNION") else 3 if data_type == "FLOAT_VECTOR" else 1
     values = np.empty(width * len(attr.data), dtype=np.float32)
-    attr.data.foreach_get(_KEYS[data_type], values)
+    attr.data.foreach_get(VALUE_KEY[data_type], values)
     write_attribute(target, name, data_type, values)
 
 
