@@ -79,19 +79,25 @@ def missing_libraries(path):
     return missing
 
 
-def how_to_get(libraries):
-    """One line saying what provides the missing libraries (Debian/Ubuntu package names)."""
-    parts = []
+def providers(libraries):
+    """[(what, Debian/Ubuntu package)] providing the libraries, once each (package None: unknown)."""
+    found = []
     for library in libraries:
         for pattern, what, package in _PACKAGES:
             match = pattern.fullmatch(library)
             if match:
-                text = f"{what.format(v=match.group(1))} (Debian/Ubuntu: {package.format(v=match.group(1))})"
+                entry = (what.format(v=match.group(1)), package.format(v=match.group(1)))
                 break
         else:
-            text = library
-        if text not in parts:
-            parts.append(text)
+            entry = (library, None)
+        if entry not in found:
+            found.append(entry)
+    return found
+
+
+def how_to_get(libraries):
+    """One line saying what provides the missing libraries (Debian/Ubuntu package names)."""
+    parts = [what if package is None else f"{what} (Debian/Ubuntu: {package})" for what, package in providers(libraries)]
     return "install " + ", ".join(parts)
 
 
@@ -110,6 +116,17 @@ def problem(capability):
                 f"ARAP-GS {capability} needs {', '.join(missing)}, not found: {how_to_get(missing)} "
                 "(docs/platforms.md)")
     return _cache[capability]
+
+
+def short_problem(capability):
+    """A few words for the panel (None when ``capability`` can be used): what is missing, what to install."""
+    if problem(capability) is None:
+        return None
+    path = module_file(OPTIONAL[capability])
+    if path is None:
+        return f"{capability.capitalize()}: not built for this Python (see Preferences)"
+    names = [package or what for what, package in providers(missing_libraries(path))]
+    return f"{capability.capitalize()} needs {', '.join(names)} (see Preferences)"
 
 
 def problems():

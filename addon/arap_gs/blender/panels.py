@@ -108,7 +108,7 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
-        missing = capabilities.problem("refinement")
+        missing = capabilities.short_problem("refinement")
         row = layout.row(align=True)
         row.enabled = so.has_rest_copies(splat) and missing is None
         running = REFINE_STATES.get(splat.name) == "running"
@@ -130,7 +130,7 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         draw_report(layout, s.last_report, so.has_rest_copies(splat))
 
 
-def draw_wrapped(layout, text, icon="NONE", width=38):
+def draw_wrapped(layout, text, icon="NONE", width=25):
     for i, line in enumerate(textwrap.wrap(text, width)):
         layout.label(text=line, icon=icon if i == 0 else "BLANK1")
 
