@@ -1,7 +1,6 @@
 """arap_gs.capabilities: what image I/O and refinement lack, from the modules' ELF headers
 (the clean-root lane checks the missing case for real: tests/test_blender_lanes.py)."""
 
-import arap_gs
 from arap_gs import capabilities
 from arap_gs.elf_info import ElfInfo
 
@@ -9,7 +8,9 @@ from arap_gs.elf_info import ElfInfo
 def test_everything_is_available_on_the_build_machine():
     assert capabilities.problems() == {}
     assert capabilities.short_problem("refinement") is None
-    assert capabilities.module_file("_core") == arap_gs.native.core().__file__
+    from arap_gs import native
+
+    assert capabilities.module_file("_core") == native.core().__file__
     assert capabilities.module_file("_no_such_module") is None
 
 
