@@ -21,7 +21,6 @@ or evaluates it: live updates pay only for the displayed data. It is saved with 
 
 import numpy as np
 
-from ...bridge import columns as cols
 from ...bridge import layout as lay
 from .. import compat
 from . import mesh_splats, native_splats
@@ -238,8 +237,3 @@ def create_splat_object(scene, name, collection, source_path="", axis="NONE", qu
 
         display.add_display(obj, quality, s.splat_size)
     return obj
-
-
-def columns_of(obj):
-    """{PLY name: (N,) array} of the object's current data (tests and tools)."""
-    return cols.scene_columns(scene_from_object(obj, keep_layout=False))
