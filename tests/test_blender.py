@@ -145,12 +145,7 @@ def test_committed_sample_is_what_the_script_makes(tmp_path):
     committed, made = dumps
     assert sorted(committed.files) == sorted(made.files) and len(committed.files) > 20
     for key in committed.files:
-        if "/arapgs_" in key:
-            # Display attributes are derived with numpy's exp/power, whose SIMD kernels are chosen by the
-            # CPU at run time and may differ in the last bit between machines: one float32 ulp.
-            np.testing.assert_allclose(committed[key], made[key], rtol=2.4e-7, atol=0, err_msg=key)
-        else:
-            np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
+        np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
     assert SAMPLE.stat().st_size < 3e6
 
 

@@ -9,7 +9,10 @@ maths in nodes and works the same in every Blender version:
     arapgs_rotation  (N, 3) float32  the Gaussian's orientation as an XYZ Euler (radians)
     arapgs_radius    (N,)   float32  point-mode radius: geometric mean of the deviations
 
-All in the splat object's local frame (the file's axes).
+All in the splat object's local frame (the file's axes). The functions compute in float64
+and round once to float32: numpy picks float32 SIMD kernels for exp, power and arctan2 by
+the CPU it runs on, and those differ in the last bit between machines, while the float32
+rounding of a float64 result does not (the committed sample .blend is compared bit for bit).
 """
 
 import numpy as np
@@ -21,25 +24,25 @@ DISPLAY_ATTRIBUTES = {COLOR: "FLOAT_COLOR", SCALE: "FLOAT_VECTOR", ROTATION: "FL
 
 def srgb_to_linear(c):
     """sRGB-encoded values in [0, 1] -> scene-linear (IEC 61966-2-1)."""
-    c = np.asarray(c, dtype=np.float32)
-    curve = np.power((c + np.float32(0.055)) / np.float32(1.055), np.float32(2.4))
-    return np.where(c <= 0.04045, c / np.float32(12.92), curve).astype(np.float32)
+    c = np.asarray(c, dtype=np.float64)
+    curve = np.power((c + 0.055) / 1.055, 2.4)
+    return np.where(c <= 0.04045, c / 12.92, curve).astype(np.float32)
 
 
 def linear_to_srgb(c):
-    c = np.clip(np.asarray(c, dtype=np.float32), 0.0, None)
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, None)
     return np.where(c <= 0.0031308, c * 12.92, 1.055 * np.power(c, 1 / 2.4) - 0.055).astype(np.float32)
 
 
 def sigmoid(x):
-    x = np.asarray(x, dtype=np.float32)
+    x = np.asarray(x, dtype=np.float64)
     with np.errstate(over="ignore"):
         return (1.0 / (1.0 + np.exp(-x))).astype(np.float32)
 
 
 def display_color(f_dc, opacity):
     """(N, 4): 3DGS colours are sRGB-encoded; Blender materials want linear."""
-    rgb = np.clip(np.float32(0.5) + np.float32(SH_C0) * np.asarray(f_dc, dtype=np.float32), 0.0, 1.0)
+    rgb = np.clip(0.5 + SH_C0 * np.asarray(f_dc, dtype=np.float64), 0.0, 1.0)
     out = np.empty((rgb.shape[0], 4), dtype=np.float32)
     out[:, :3] = srgb_to_linear(rgb)
     out[:, 3] = sigmoid(opacity)
@@ -89,9 +92,9 @@ def quaternions_to_euler_xyz(rotations):
     """(N, 4) quaternions w, x, y, z (any norm) -> (N, 3) float32 XYZ Euler angles.
 
     The same as ``matrices_to_euler_xyz(quaternion_matrices(q))`` but computes
-    only the five matrix entries the angles need (1M Gaussians: ~0.1 s).
+    only the five matrix entries the angles need (1M Gaussians: ~0.2 s).
     """
-    q = np.asarray(rotations, dtype=np.float32)
+    q = np.asarray(rotations, dtype=np.float64)
     w, x, y, z = (np.ascontiguousarray(c) for c in q.T)
     norm2 = w * w + x * x + y * y + z * z
     s = np.divide(2.0, norm2, out=np.zeros_like(norm2), where=norm2 > 0)
@@ -116,10 +119,10 @@ def quaternions_to_euler_xyz(rotations):
 
 def display_attributes(f_dc, opacity, log_scales, rotations):
     """``{attribute name: array}`` for :data:`DISPLAY_ATTRIBUTES` (shapes above)."""
-    log_scales = np.asarray(log_scales, dtype=np.float32)
+    log_scales = np.asarray(log_scales, dtype=np.float64)
     with np.errstate(over="ignore"):  # huge log-scales exist in real files: inf is the honest value
-        scale = np.exp(log_scales)
-        radius = np.exp(log_scales.mean(axis=1))
+        scale = np.exp(log_scales).astype(np.float32)
+        radius = np.exp(log_scales.mean(axis=1)).astype(np.float32)
     return {
         COLOR: display_color(f_dc, opacity),
         SCALE: scale,
