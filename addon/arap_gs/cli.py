@@ -31,27 +31,26 @@ def build_parser():
 
 
 def main(argv=None):
-    from .native import Cancelled, SolverError
-
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args._run(args) or 0)
-    except SolverError as exc:
-        print(f"arap_gs {args.command}: the solve failed: {exc}", file=sys.stderr)
-        return 3
-    except Cancelled:
-        print(f"arap_gs {args.command}: cancelled", file=sys.stderr)
-        return 130
-    except ImportError as exc:
-        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
-        return 4
-    except ValueError as exc:
-        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:
-        print(f"arap_gs {args.command}: error: {exc}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f"arap_gs {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except (Exception, KeyboardInterrupt) as exc:
+        for kind, status, say in _errors():
+            if isinstance(exc, kind):
+                print(f"arap_gs {args.command}: {say(exc)}", file=sys.stderr)
+                return status
+        raise
+
+
+def _errors():
+    """(exception type, exit status, message) in the order they are matched (SolverError and
+    Cancelled are RuntimeErrors; anything unlisted is a bug and keeps its traceback)."""
+    from .native import Cancelled, SolverError
+
+    return [(SolverError, 3, lambda e: f"the solve failed: {e}"),
+            (Cancelled, 130, lambda e: "cancelled"),
+            (KeyboardInterrupt, 130, lambda e: "interrupted"),
+            (ImportError, 4, lambda e: f"error: {e}"),
+            (ValueError, 2, lambda e: f"error: {e}"),
+            (OSError, 1, lambda e: f"error: {e}")]
