@@ -90,3 +90,35 @@ def test_undo_and_redo_restore_deform_live_and_reset_exactly(fresh, data, addon)
     api.deform(obj)
     expected, _ = addon.deform(addon.load_ply(data(PLAYBOT)), recipe)
     np.testing.assert_array_equal(sd.positions(obj), expected.means)
+
+
+def test_undo_and_redo_keep_live_mode_as_it_is(fresh, data):
+    """Live is a mode of the session: Ctrl-Z after a live drag keeps it on (it once went back to
+    a state with Live off, silently), and a file opened afterwards starts with nothing live."""
+    from arap_gs.blender import api, live
+
+    obj = api.import_ply(data(PLAYBOT), axis="Y_DOWN")
+    name = obj.name
+    obj.arap_gs.nodes = 800
+    p = sd.positions(obj)
+    world = lambda q: tuple(obj.matrix_world @ Vector([float(v) for v in q]))  # noqa: E731
+    api.add_handle(obj, "ANCHOR", at="NEAREST", location=world(p[np.argmax(p[:, 1])]), radius=0.4)
+    drag = api.add_handle(obj, "DRAG", at="NEAREST", location=world(p[np.argmin(p[:, 1])]), radius=0.4)
+    bpy.context.view_layer.update()
+    push("handles placed")
+    obj.arap_gs.live = True
+    push("Live on")
+    drag = bpy.data.objects[drag.name]
+    drag.location.z += 0.2
+    bpy.context.view_layer.update()
+    assert live.tick(now=live._pending[name]["moved"] + 0.01) == {name: "live"}
+    push("live drag")
+    for step in (bpy.ops.ed.undo, bpy.ops.ed.undo, bpy.ops.ed.redo, bpy.ops.ed.redo):
+        assert step() == {"FINISHED"}
+        assert bpy.data.objects[name].arap_gs.live
+    bpy.data.objects[name].arap_gs.live = False
+    assert not bpy.data.objects[name].arap_gs.live and name not in live._pending
+    bpy.data.objects[name].arap_gs.live = True
+    bpy.ops.wm.read_homefile(use_empty=True)
+    from arap_gs.blender.ui_state import LIVE_OBJECTS
+    assert not LIVE_OBJECTS and not live._pending

@@ -6,7 +6,8 @@ the work on the main thread: every ``live_interval`` seconds it re-solves the
 node positions with a cached coarse Deformer (:class:`LiveSolver`: the
 preferences' live nodes and iterations; the factorisation is reused while the
 handles' kind, centre and radius stay the same) and writes positions only;
-once no handle has moved for ``settle_delay`` seconds (the handle was released)
+once no handle has moved for ``settle_delay`` seconds or a few of the drag's own
+cycles, whichever is longer (bridge/live_release.py: a slow redraw is not a release)
 the edit is solved with its own parameters, as Deform does, in a worker thread
 (:class:`ReleaseJob`; seconds for a million Gaussians), and a later tick writes
 every deformed attribute (positions, rotations, scales, SH). A handle that moves
@@ -20,10 +21,13 @@ Timers never run in background mode: tests call :func:`record_updates` (or
 import json
 import threading
 import time
+from collections import deque
 
 import bpy
 from bpy.app.handlers import persistent
 
+from ..bridge.live_release import ReleaseClock
+from . import ui_state
 from .adapter import edit
 from .adapter import splat_object as so
 from .preferences import preferences
@@ -136,8 +140,14 @@ class ReleaseJob:
 
 # splat object name -> its LiveSolver
 _SOLVERS = {}
-# splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve}
+# splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve,
+#                        "clock": its ReleaseClock, "job": a ReleaseJob in progress}
 _pending = {}
+STEP_RATE_WINDOW = 2.0  # s of live steps the steps-per-second figure counts
+
+
+def _entry(name):
+    return _pending.setdefault(name, {"moved": -1e9, "solved": -1.0, "clock": ReleaseClock()})
 
 
 def _live_settings():
@@ -208,8 +218,9 @@ def record_updates(depsgraph, now=None):
     for update in depsgraph.updates:
         splat = _moved_splat(update)
         if splat is not None:
-            entry = _pending.setdefault(splat.name, {"moved": now, "solved": -1.0})
+            entry = _entry(splat.name)
             entry["moved"] = now
+            entry["clock"].moved(now)
 
 
 @persistent
@@ -249,7 +260,8 @@ def _step(obj, entry, now, interval, settle):
         if _finish_release(obj, entry) == "full":
             _pending.pop(obj.name, None)
             return "full"
-    if now - entry["moved"] >= settle:
+        entry["clock"].forget_drag()
+    if entry["clock"].released(now, settle):
         solver, handles = live_solver(obj)
         entry["job"] = ReleaseJob(solver, handles, entry["moved"])
         return "releasing"
@@ -279,17 +291,40 @@ def tick(now=None):
             drop(name)
             _pending.pop(name, None)
             continue
+        entry["clock"].ticked(now)
         try:
             what = _step(obj, entry, now, interval, settle)
         except (ValueError, RuntimeError, ImportError) as exc:
             drop(name)
             _pending.pop(name, None)
             done[name] = str(exc)
+            _set_status(name, "failed", now, str(exc))
             print(f"ARAP-GS live update of {name!r} failed: {exc}")
             continue
         if what is not None:
             done[name] = what
+            _set_status(name, what, now)
     return done
+
+
+def _set_status(name, what, now, message=""):
+    """What the panel and the view's Live indicator show (ui_state.LIVE_STATUS)."""
+    status = ui_state.LIVE_STATUS.setdefault(name, {"state": "", "steps": deque(), "message": ""})
+    status["state"], status["message"] = what, message
+    steps = status["steps"]
+    if what == "live":
+        steps.append(now)
+    while steps and now - steps[0] > STEP_RATE_WINDOW:
+        steps.popleft()
+
+
+def steps_per_second(name):
+    """Live steps per second of ``name`` over the last STEP_RATE_WINDOW seconds of steps."""
+    status = ui_state.LIVE_STATUS.get(name)
+    if status is None or len(status["steps"]) < 2:
+        return 0.0
+    steps = status["steps"]
+    return (len(steps) - 1) / max(steps[-1] - steps[0], 1e-6)
 
 
 def wait_for_releases(timeout=None):
@@ -305,18 +340,45 @@ def _timer():
     return _timings()[0]
 
 
+def is_enabled(obj):
+    return obj.name in ui_state.LIVE_OBJECTS
+
+
 def set_enabled(obj, enabled):
-    """Called when an object's Live option changes: a first full solve, or dropping the cache."""
+    """Switches an object's Live mode: a first full solve, or dropping the cache.
+
+    Live is a mode of the session, kept in ui_state rather than in the .blend, so
+    Undo and Redo never switch it (the edit token undone with the data tells the
+    cached solver whether it still applies).
+    """
+    if enabled == is_enabled(obj):
+        return
     if enabled:
-        _pending[obj.name] = {"moved": -1e9, "solved": -1.0}
+        ui_state.LIVE_OBJECTS.add(obj.name)
+        _pending.pop(obj.name, None)
+        _entry(obj.name)
+        _set_status(obj.name, "starting", time.monotonic())
     else:
+        ui_state.LIVE_OBJECTS.discard(obj.name)
+        ui_state.LIVE_STATUS.pop(obj.name, None)
         drop(obj.name)
         _pending.pop(obj.name, None)
+
+
+@persistent
+def on_load_post(*_args):
+    """A file was opened: nothing of the previous one is live."""
+    drop()
+    _pending.clear()
+    ui_state.LIVE_OBJECTS.clear()
+    ui_state.LIVE_STATUS.clear()
 
 
 def register():
     if on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.append(on_depsgraph_update)
+    if on_load_post not in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.append(on_load_post)
     if not bpy.app.timers.is_registered(_timer):
         bpy.app.timers.register(_timer, first_interval=0.1, persistent=True)
 
@@ -324,7 +386,8 @@ def register():
 def unregister():
     if on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
+    if on_load_post in bpy.app.handlers.load_post:
+        bpy.app.handlers.load_post.remove(on_load_post)
     if bpy.app.timers.is_registered(_timer):
         bpy.app.timers.unregister(_timer)
-    drop()
-    _pending.clear()
+    on_load_post()

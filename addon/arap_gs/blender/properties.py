@@ -24,10 +24,16 @@ def _edit_changed(self, context):
     splat_object.new_edit_token(self.id_data)
 
 
-def _live_changed(self, context):
+def _get_live(self):
     from . import live
 
-    live.set_enabled(self.id_data, self.live)
+    return live.is_enabled(self.id_data)
+
+
+def _set_live(self, value):
+    from . import live
+
+    live.set_enabled(self.id_data, bool(value))
 
 
 class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
@@ -91,8 +97,10 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
         name="Rest State (Points)",
         description="Point cloud holding the Gaussians as imported, while an edit of a native splat exists",
         type=bpy.types.PointCloud)
-    live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation)",
-                       default=False, update=_live_changed)
+    # Stored by live mode, not in the .blend: Undo and Redo keep it as it is.
+    live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation). "
+                       "A mode of the session: not saved in the file, not changed by Undo",
+                       get=_get_live, set=_set_live)
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")
 
 
