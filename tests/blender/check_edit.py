@@ -72,9 +72,41 @@ def test_handles_are_parented_empties_with_their_rest_pose(fresh, data):
     assert anchor.empty_display_size == pytest.approx(0.05)
     rest = np.array(drag.arap_gs_handle.rest_matrix).reshape(4, 4)
     np.testing.assert_allclose(rest[:3, 3], high, atol=1e-6)  # snapped to the Gaussian, in the splat frame
-    np.testing.assert_allclose(rest[:3, :3], np.eye(3), atol=1e-7)
+    # aligned with the world's axes: in the splat frame, the inverse of the object's rotation
+    np.testing.assert_allclose(rest[:3, :3], np.array(obj.matrix_world)[:3, :3].T, atol=1e-7)
     from arap_gs.blender import api
     assert [h.name for h in api.handles(obj)] == sorted([anchor.name, drag.name])
+
+
+def test_handle_coordinates_read_and_move_in_world_axes(fresh, data):
+    """On a splat imported Y-down (rotated -90 degrees about X), a handle's Location is its world
+    position, and raising it along the world's Z raises it, as the 3D view shows it."""
+    from arap_gs.blender import api
+
+    obj = import_splat(data(FRUIT))
+    obj.location = (0.5, -0.25, 1.0)
+    obj.scale = (2.0, 2.0, 2.0)
+    bpy.context.view_layer.update()
+    p = positions(obj)
+    top = world(obj, p[np.argmax(p[:, 2])])
+    drag = add_handle(obj, "DRAG", top, at="CURSOR", radius=0.1)
+    bpy.context.view_layer.update()
+    np.testing.assert_allclose(np.array(drag.location), np.array(top), atol=1e-6)
+    np.testing.assert_allclose(np.array(drag.matrix_world.translation), np.array(top), atol=1e-6)
+    assert tuple(drag.rotation_euler) == (0.0, 0.0, 0.0) and tuple(drag.scale) == (1.0, 1.0, 1.0)
+    assert drag.empty_display_size == pytest.approx(0.2)  # the radius in world units: 0.1 x 2
+    drag.location.z += 0.3
+    bpy.context.view_layer.update()
+    np.testing.assert_allclose(np.array(drag.matrix_world.translation) - np.array(top), [0, 0, 0.3], atol=1e-6)
+    entry = [h for h in api.recipe(obj)["handles"] if h["kind"] == "drag"][0]
+    assert entry["radius"] == pytest.approx(0.1)  # the recipe stays in the splat frame
+    # up in the world is -Y in the file's axes (Y-down), halved by the object's scale
+    np.testing.assert_allclose(entry["translate"], [0.0, -0.15, 0.0], atol=1e-6)
+    np.testing.assert_allclose(entry["rotate"]["quaternion"], [1, 0, 0, 0], atol=1e-7)
+    obj.location.x += 1.0  # moving the splat carries its handles: no deformation
+    bpy.context.view_layer.update()
+    entry_after = [h for h in api.recipe(obj)["handles"] if h["kind"] == "drag"][0]
+    np.testing.assert_allclose(entry_after["translate"], entry["translate"], atol=1e-6)
 
 
 def test_recipe_is_in_the_splat_frame(fresh, data):

@@ -1,11 +1,16 @@
 """Handle empties of a splat object.
 
-Handles are empties *parented* to their splat object (with an identity parent
-inverse), so they follow it when the object is moved and are listed under it
-in the Outliner; moving a splat object therefore never deforms it. Each empty
-remembers its rest pose in the splat's local frame (``arap_gs_handle.rest_matrix``)
-and its radius is its display size (a sphere for drags, a cube for anchors).
-All matrices here are numpy (4, 4) float64, local = splat frame.
+Handles are empties *parented* to their splat object, so they follow it when the
+object is moved and are listed under it in the Outliner; moving a splat object
+therefore never deforms it. The parent inverse is the splat's placement when the
+handle is made (as Ctrl-P > Object does), so a handle's Location, Rotation and
+Scale in the sidebar read in world axes and units, not in the file's frame: a
+splat imported Y-down still has its handles move up along Z. Every computation
+goes through ``matrix_world``, so handles made with any parent inverse work.
+Each empty remembers its rest pose in the splat's local frame
+(``arap_gs_handle.rest_matrix``) and its radius is its display size (a sphere for
+drags, a cube for anchors), in world units. All matrices here are numpy (4, 4)
+float64, local = splat frame.
 """
 
 import bpy
@@ -46,28 +51,42 @@ def radius(empty):
     return bh.rest_radius(empty.empty_display_size, rest_matrix(empty))
 
 
+def world_placement(splat_matrix, local_position):
+    """The world matrix of a new handle at ``local_position`` of the splat: world-aligned, unit scale."""
+    m = np.array(splat_matrix, dtype=np.float64)
+    world = np.eye(4)
+    world[:3, 3] = m[:3, :3] @ np.asarray(local_position, dtype=np.float64) + m[:3, 3]
+    return world
+
+
+def world_scale(splat_matrix):
+    """The splat object's mean scale (a local radius times it is the world radius)."""
+    return float(np.linalg.norm(np.array(splat_matrix, dtype=np.float64)[:3, :3], axis=0).mean())
+
+
 def create_handle(splat, kind, local_position, radius_local):
-    """A new handle empty at ``local_position`` (3,) in the splat frame, unrotated, unit scale."""
+    """A new handle empty at ``local_position`` (3,) in the splat frame, aligned with the world's
+    axes, of radius ``radius_local`` in the splat frame."""
     if kind not in DISPLAY:
         raise ValueError(f"handle kind: expected DRAG or ANCHOR, got {kind!r}")
     if not radius_local > 0:
         raise ValueError(f"handle radius must be > 0, got {radius_local}")
+    splat_matrix = np.array(splat.matrix_world, dtype=np.float64)
     name = f"{splat.name}.{kind.lower()}"
     empty = bpy.data.objects.new(name, None)
     empty.empty_display_type = DISPLAY[kind]
-    empty.empty_display_size = float(radius_local)
+    empty.empty_display_size = float(radius_local) * world_scale(splat_matrix)
     empty.show_name = True
     empty.show_in_front = True
     for collection in splat.users_collection:
         collection.objects.link(empty)
+    world = world_placement(splat_matrix, local_position)
     empty.parent = splat
-    empty.matrix_parent_inverse = Matrix.Identity(4)
-    local = np.eye(4)
-    local[:3, 3] = local_position
-    empty.matrix_basis = Matrix(local.tolist())
+    empty.matrix_parent_inverse = Matrix(np.linalg.inv(splat_matrix).tolist())
+    empty.matrix_basis = Matrix(world.tolist())  # = matrix_world while the splat stays where it is
     s = handle_settings(empty)
     s.is_handle, s.kind, s.splat = True, kind, splat
-    s.rest_matrix = local.reshape(-1).tolist()
+    s.rest_matrix = (np.linalg.inv(splat_matrix) @ world).reshape(-1).tolist()
     return empty
 
 
