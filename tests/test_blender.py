@@ -154,6 +154,21 @@ def saturated_fraction(image):
     return float(((rgb.max(axis=2) - rgb.min(axis=2)) > 80).mean())
 
 
+def test_a_normal_second_start_keeps_the_addon_enabled_with_its_preferences(tmp_path, addon_zip):
+    """Enabled once and saved (as a user does in Preferences), the add-on is there at the next
+    normal start (no --factory-startup), with the preferences the user set."""
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip,
+            "--set", "live_nodes=2345", "--set", "viewport_scale=0.75")
+    found_file = tmp_path / "second_start.json"
+    blender(tmp_path, "--python", CHECKS / "second_start.py", "--", found_file)
+    found = json.loads(found_file.read_text())
+    assert found["enabled"] and found["module"] == "arap_gs"
+    assert found["preferences"]["live_nodes"] == 2345
+    assert found["preferences"]["viewport_scale"] == pytest.approx(0.75)
+    assert found["preferences"]["settle_delay"] == pytest.approx(0.3)  # untouched: the default
+    assert found["operators"] and found["panel"]
+
+
 @pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""

@@ -34,7 +34,7 @@ def test_panel_draws_the_reason(addon):
         def prop(self, *args, **kwargs):
             pass
 
-    panels.draw_native_missing(Recorder())
+    panels.draw_native_missing(Recorder(), bpy.context)
     text = " ".join(lines)
     assert "Native engine not loaded" in text and "could not be loaded" in text
 

@@ -10,27 +10,21 @@ to the end, renders with F12 (the threaded render job) and saves the result.
 Writes DIR/results.json; steps run from a timer because the window must be drawn first.
 """
 
-import json
 import os
 import sys
 import time
-import traceback
 
 import bpy
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from window_steps import open_sidebar_tab, run_steps, view3d  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
 if "--module-path" in ARGS:
     sys.path.insert(0, ARGS[ARGS.index("--module-path") + 1])
 RESULTS = {"steps": []}
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
-    regions = {r.type: r for r in area.regions}
-    return window, area, regions
 
 
 def positions(name):
@@ -58,16 +52,6 @@ def prepare_view():
         bpy.ops.view3d.view_selected()
     for obj in bpy.context.view_layer.objects:
         obj.select_set(False)  # active but unselected: no selection outline over the splats
-
-
-def open_arap_tab():
-    """Ctrl+Wheel over the sidebar steps through its tabs: Item, Tool, View, ARAP-GS."""
-    window, area, regions = view3d()
-    ui = regions["UI"]
-    x, y = ui.x + ui.width // 2, ui.y + ui.height // 2
-    window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=x, y=y)
-    for _ in range(3):
-        window.event_simulate(type="WHEELDOWNMOUSE", value="PRESS", x=x, y=y, ctrl=True)
 
 
 def screenshot():
@@ -166,39 +150,9 @@ def finish_f12():
     return True
 
 
-STEPS = [(1.0, prepare_view), (1.0, open_arap_tab), (8.0, screenshot), (0.5, deform_and_undo),
+STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, screenshot), (0.5, deform_and_undo),
          (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
          (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]
 
 
-def run_steps():
-    state = {"i": 0, "t": time.monotonic()}
-
-    def tick():
-        delay, step = STEPS[state["i"]]
-        if time.monotonic() - state["t"] < delay:
-            return 0.1
-        try:
-            done = step()
-        except Exception:  # recorded for the outer test, then the window closes
-            RESULTS["error"] = f"{step.__name__}: {traceback.format_exc()}"
-            return finish()
-        if done is False:
-            return 0.2
-        RESULTS["steps"].append(step.__name__)
-        state["i"] += 1
-        state["t"] = time.monotonic()
-        return finish() if state["i"] == len(STEPS) else 0.1
-
-    bpy.app.timers.register(tick, first_interval=0.5)
-
-
-def finish():
-    with open(os.path.join(OUT, "results.json"), "w") as f:
-        json.dump(RESULTS, f, indent=2)
-    bpy.ops.wm.quit_blender()
-    return None
-
-
-os.makedirs(OUT, exist_ok=True)
-run_steps()
+run_steps(STEPS, RESULTS, OUT)

@@ -9,7 +9,8 @@
     api.py          the scripting API (what the operators call)
     selection.py    which splat object the user acts on
     ui_state.py     what the interface shows but the .blend does not keep
-    panels.py       the sidebar panel "ARAP-GS" (drawing only)
+    panels.py       the sidebar panel "ARAP-GS" (drawing only); text_fit.py wraps its labels
+    view_notices.py text over the 3D view: the Live indicator, why a view cannot be drawn
     live.py         live mode: depsgraph handler, timer, the cached live solvers
     render_engine.py  the render engine "Gaussian Splat" (F12 with the native rasterizer)
 
@@ -19,7 +20,7 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import live, panels, preferences, properties, render_engine
+from . import live, panels, preferences, properties, render_engine, view_notices
 from .operators import edit, io_ply, refine
 
 CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
@@ -35,9 +36,11 @@ def register():
         menu.append(draw)
     render_engine.add_to_panels()
     live.register()
+    view_notices.register()
 
 
 def unregister():
+    view_notices.unregister()
     live.unregister()
     render_engine.remove_from_panels()
     for menu, draw in reversed(MENUS):

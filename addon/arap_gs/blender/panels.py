@@ -2,7 +2,6 @@
 edit parameters and the buttons. Drawing only: every button is an operator."""
 
 import json
-import textwrap
 
 import bpy
 
@@ -10,15 +9,16 @@ from .. import capabilities, native
 from .adapter import handles as ah
 from .adapter import splat_object as so
 from .selection import active_splat
+from .text_fit import draw_label
 from .ui_state import REFINE_STATES
+from .view_notices import live_status_text
 
 
-def draw_native_missing(layout):
+def draw_native_missing(layout, context):
     box = layout.box()
     box.alert = True
     box.label(text="Native engine not loaded", icon="ERROR")
-    for line in textwrap.wrap(native.native_error() or "", 38):
-        box.label(text=line)
+    draw_label(box, context, native.native_error() or "")
 
 
 class SplatSubpanel:
@@ -44,7 +44,7 @@ class ARAPGS_PT_main(bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         if not native.native_available():
-            draw_native_missing(layout)
+            draw_native_missing(layout, context)
         row = layout.row(align=True)
         row.operator("arap_gs.import_ply", text="Import", icon="IMPORT")
         row.operator("arap_gs.export_ply", text="Export", icon="EXPORT")
@@ -54,9 +54,10 @@ class ARAPGS_PT_main(bpy.types.Panel):
             return
         s = so.settings(obj)
         box = layout.box()
-        box.label(text=f"{obj.name}: {so.count(obj):,} Gaussians", icon="OUTLINER_OB_POINTCLOUD")
+        draw_label(box, context, obj.name, icon="OUTLINER_OB_POINTCLOUD")
+        draw_label(box, context, f"{so.count(obj):,} Gaussians", icon="BLANK1")
         if so.is_native(obj):
-            box.label(text="Drawn by Blender (native splats)", icon="SHADING_RENDERED")
+            draw_label(box, context, "Drawn by Blender (native splats)", icon="SHADING_RENDERED")
         else:
             row = box.row(align=True)
             row.prop(s, "display_quality", text="Quality", toggle=True)
@@ -79,7 +80,7 @@ class ARAPGS_PT_handles(SplatSubpanel, bpy.types.Panel):
         op.kind, op.at = "DRAG", "NEAREST"
         handles = ah.handles_of(splat)
         if not handles:
-            layout.label(text="No handles yet: place the 3D cursor and add one")
+            draw_label(layout, context, "No handles yet: place the 3D cursor and add one", icon="INFO")
             return
         column = layout.column(align=True)
         for empty in handles:
@@ -108,6 +109,8 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
+        if s.live:
+            draw_label(layout, context, live_status_text(splat.name), icon="REC")
         missing = capabilities.short_problem("refinement")
         row = layout.row(align=True)
         row.enabled = so.has_rest_copies(splat) and missing is None
@@ -116,7 +119,7 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
                      icon="SHADERFX").cameras = "ORBIT"
         row.operator("arap_gs.refine", text="", icon="CAMERA_DATA").cameras = "SCENE"
         if missing is not None:
-            draw_wrapped(layout.box(), missing, icon="INFO")
+            draw_label(layout.box(), context, missing, icon="INFO")
         column = layout.column(align=True)
         for name in ("nodes", "k", "k_interp", "iterations", "seed"):
             column.prop(s, name)
@@ -127,25 +130,19 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
             layout.prop(s, "region_min")
             layout.prop(s, "region_max")
         layout.operator("arap_gs.write_recipe", icon="TEXT")
-        draw_report(layout, s.last_report, so.has_rest_copies(splat))
+        draw_report(layout, context, s.last_report, so.has_rest_copies(splat))
 
 
-def draw_wrapped(layout, text, icon="NONE", width=25):
-    for i, line in enumerate(textwrap.wrap(text, width)):
-        layout.label(text=line, icon=icon if i == 0 else "BLANK1")
-
-
-def draw_report(layout, text, edited):
+def draw_report(layout, context, text, edited):
     if not text:
         layout.label(text="Edited" if edited else "Not edited", icon="INFO")
         return
     summary = json.loads(text)
     box = layout.box()
-    box.label(text=f"{summary.get('moved_gaussians', 0):,} moved, {summary.get('nodes', 0):,} nodes, "
-                   f"{summary.get('seconds', 0):.2f} s")
+    draw_label(box, context, f"{summary.get('moved_gaussians', 0):,} Gaussians moved")
+    draw_label(box, context, f"{summary.get('nodes', 0):,} nodes, {summary.get('seconds', 0):.2f} s")
     for warning in summary.get("warnings", [])[:4]:
-        for line in textwrap.wrap(warning, 40):
-            box.label(text=line, icon="ERROR")
+        draw_label(box, context, warning, icon="ERROR")
 
 
 CLASSES = (ARAPGS_PT_main, ARAPGS_PT_handles, ARAPGS_PT_edit)

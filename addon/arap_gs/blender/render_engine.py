@@ -47,7 +47,7 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
     def view_draw(self, context, depsgraph):
         from .viewport_draw import draw_splats
 
-        draw_splats(self, context, depsgraph, getattr(self, "_splats", None))
+        draw_splats(self, context, depsgraph, getattr(self, "_splats", None), getattr(self, "_error", None))
 
 
 def render_depsgraph(depsgraph, status=None):

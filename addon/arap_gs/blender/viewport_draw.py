@@ -11,6 +11,7 @@ from gpu_extras.presets import draw_texture_2d
 
 from ..bridge import camera as bc
 from ..bridge import display as disp
+from . import view_notices
 from .adapter import render_view
 from .preferences import preferences
 
@@ -33,13 +34,22 @@ def render_view_image(context, depsgraph, splats, scale):
     return pixels.reshape(-1), w, h
 
 
-def draw_splats(engine, context, depsgraph, splats):
+def draw_problem(engine, context, depsgraph, message):
+    """The world colour and, over it, why the view shows no splats (never a blank view without a word)."""
+    background = render_view.world_background(depsgraph.scene)
+    gpu.state.active_framebuffer_get().clear(color=(*disp.linear_to_srgb(background).tolist(), 1.0))
+    view_notices.draw_problem(message, context.region)
+
+
+def draw_splats(engine, context, depsgraph, splats, error=None):
     if splats is None:
+        draw_problem(engine, context, depsgraph, error or "no splats gathered yet")
         return
     try:
         pixels, w, h = render_view_image(context, depsgraph, splats, _scale())
     except (ValueError, RuntimeError) as exc:
         engine.report({"WARNING"}, str(exc))
+        draw_problem(engine, context, depsgraph, str(exc))
         return
     texture = gpu.types.GPUTexture((w, h), format="RGBA16F", data=gpu.types.Buffer("FLOAT", w * h * 4, pixels))
     gpu.state.blend_set("ALPHA_PREMULT")

@@ -1,0 +1,85 @@
+"""Text the 3D view shows over the scene: the Live indicator of every live splat and
+the reason when the splat renderer cannot draw a view (so no view is blank silently)."""
+
+import blf
+import bpy
+
+from . import live
+from .ui_state import LIVE_OBJECTS, LIVE_STATUS
+
+MARGIN_PX = 14
+LINE_PX = 18
+LIVE_COLOUR = (1.0, 0.55, 0.2, 1.0)
+PROBLEM_COLOUR = (1.0, 0.35, 0.3, 1.0)
+
+_handle = None
+
+
+def _font_size(points):
+    scale = bpy.context.preferences.system.ui_scale
+    try:
+        blf.size(0, points * scale)  # Blender 4.0+
+    except TypeError:
+        blf.size(0, points, int(72 * scale))
+    return scale
+
+
+def draw_lines(lines, colour, from_top, region):
+    """Draws ``lines`` at the region's left edge, from its top or from its bottom."""
+    scale = _font_size(12)
+    blf.color(0, *colour)
+    blf.enable(0, blf.SHADOW)
+    blf.shadow(0, 3, 0.0, 0.0, 0.0, 0.8)
+    for i, line in enumerate(lines):
+        if from_top:
+            y = region.height - scale * (MARGIN_PX + 60 + LINE_PX * (i + 1))  # below the view's own text
+        else:
+            y = scale * (MARGIN_PX + LINE_PX * (len(lines) - 1 - i))
+        blf.position(0, scale * MARGIN_PX, y, 0)
+        blf.draw(0, line)
+    blf.disable(0, blf.SHADOW)
+
+
+LIVE_TEXT = {"starting": "Live: first solve", "live": "Live: following the handles", "releasing":
+             "Live: solving the release", "full": "Live: up to date", "failed": "Live: failed"}
+
+
+def live_status_text(name):
+    """What the Live indicator says about ``name`` (the panel and the 3D view's corner)."""
+    status = LIVE_STATUS.get(name, {})
+    state = status.get("state", "full")
+    text = LIVE_TEXT.get(state, "Live")
+    if state == "live":
+        text += f" ({live.steps_per_second(name):.0f} steps/s)"
+    elif state == "failed" and status.get("message"):
+        text += f": {status['message']}"
+    return text
+
+
+def live_lines():
+    """One line per live splat object of the open file."""
+    return [f"\u25cf {name}: {live_status_text(name)}" for name in sorted(LIVE_OBJECTS) if name in bpy.data.objects]
+
+
+def _draw_live():
+    lines = live_lines()
+    if lines and bpy.context.region is not None:
+        draw_lines(lines, LIVE_COLOUR, from_top=False, region=bpy.context.region)
+
+
+def draw_problem(message, region):
+    """The render engine's reason for not drawing this view, where the image would be."""
+    draw_lines(["Gaussian Splat cannot draw this view:", message], PROBLEM_COLOUR, from_top=True, region=region)
+
+
+def register():
+    global _handle
+    if _handle is None:
+        _handle = bpy.types.SpaceView3D.draw_handler_add(_draw_live, (), "WINDOW", "POST_PIXEL")
+
+
+def unregister():
+    global _handle
+    if _handle is not None:
+        bpy.types.SpaceView3D.draw_handler_remove(_handle, "WINDOW")
+        _handle = None

@@ -1,0 +1,66 @@
+"""Running a scripted session in a real Blender window: steps from a timer (the window
+must be drawn between them), results into DIR/results.json, then Blender quits."""
+
+import json
+import os
+import time
+import traceback
+
+import bpy
+
+
+def view3d():
+    """(window, the largest 3D view area, its regions by type)."""
+    window = bpy.context.window_manager.windows[0]
+    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
+    return window, area, {r.type: r for r in area.regions}
+
+
+def screenshot(path):
+    window, area, _ = view3d()
+    with bpy.context.temp_override(window=window, area=area):
+        bpy.ops.screen.screenshot(filepath=path)
+    return path
+
+
+def open_sidebar_tab(steps=3):
+    """Ctrl+Wheel over the sidebar steps through its tabs: Item, Tool, View, ARAP-GS."""
+    window, area, regions = view3d()
+    ui = regions["UI"]
+    x, y = ui.x + ui.width // 2, ui.y + ui.height // 2
+    window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=x, y=y)
+    for _ in range(steps):
+        window.event_simulate(type="WHEELDOWNMOUSE", value="PRESS", x=x, y=y, ctrl=True)
+
+
+def run_steps(steps, results, out):
+    """Runs ``steps`` [(delay before, function)] in order from a timer; a function returning
+    False is called again a little later (it waits for something). Any exception ends the run
+    with ``results["error"]``."""
+    os.makedirs(out, exist_ok=True)
+    results.setdefault("steps", [])
+    state = {"i": 0, "t": time.monotonic()}
+
+    def finish():
+        with open(os.path.join(out, "results.json"), "w") as f:
+            json.dump(results, f, indent=2)
+        bpy.ops.wm.quit_blender()
+        return None
+
+    def tick():
+        delay, step = steps[state["i"]]
+        if time.monotonic() - state["t"] < delay:
+            return 0.1
+        try:
+            done = step()
+        except Exception:  # recorded for the outer test, then the window closes
+            results["error"] = f"{step.__name__}: {traceback.format_exc()}"
+            return finish()
+        if done is False:
+            return 0.05
+        results["steps"].append(step.__name__)
+        state["i"] += 1
+        state["t"] = time.monotonic()
+        return finish() if state["i"] == len(steps) else 0.1
+
+    bpy.app.timers.register(tick, first_interval=0.5)
