@@ -200,3 +200,32 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["state_after_refine"] == "finished"
     assert results["f_dc_after_refine"] != results["f_dc_before_refine"]  # a full run writes its result
     assert saturated_fraction(read_png(results["f12"])) > 0.05
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
+def test_live_drag_stays_live_in_every_shading_mode(tmp_path, addon_zip):
+    """A handle dragged in a real window, in Solid (Points and Quality), Material Preview and
+    Rendered shading: however long a redraw takes, the moves get live steps, a release solve
+    starts at most once while the handle moves (the first move, before the drag has a rhythm),
+    and the release is solved and written once it stops. (Figures: bench/blender_live_window.py.)"""
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "drag"
+    passes = 10
+    command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
+               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / "window_live_drag.py"),
+               "--", "--out", str(out), "--count", "30000", "--seconds", "1", "--passes", str(passes)]
+    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=400,
+                          cwd=str(tmp_path))
+    results_file = out / "results.json"
+    assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
+    results = json.loads(results_file.read_text())
+    assert "error" not in results, results["error"]
+    modes = {(m["shading"], m["display"]): m for m in results["modes"]}
+    assert sorted(modes) == [("MATERIAL", "quality"), ("RENDERED", "quality"), ("SOLID", "points"),
+                             ("SOLID", "quality")]
+    for key, mode in modes.items():
+        assert mode["live_steps"] >= passes // 2, (key, mode)
+        assert mode["releases_started_while_moving"] <= 1, (key, mode)
+        assert mode["release_written"], (key, mode)
+        shot = read_png(mode["screenshot"])
+        assert shot[..., :3].std() > 20, key  # a drawn window, not a blank one

@@ -123,8 +123,10 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         column = layout.column(align=True)
         for name in ("nodes", "k", "k_interp", "iterations", "seed"):
             column.prop(s, name)
-        layout.prop(s, "weights", text="Weights")
-        layout.prop(s, "interpolation", text="Blend")
+        for name, label in (("weights", "Edge Weights"), ("interpolation", "Interpolation")):
+            column = layout.column(align=True)  # the label above its menu: no label is cut short
+            column.label(text=label)
+            column.prop(s, name, text="")
         layout.prop(s, "use_region")
         if s.use_region:
             layout.prop(s, "region_min")

@@ -1,0 +1,167 @@
+"""Live drags in a real Blender window, in each shading mode (run under Xvfb):
+
+    xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup --enable-event-simulate \
+        blend_samples/figure_and_bar.blend --python tests/blender/window_live_drag.py -- \
+        --out DIR [--count 150000] [--seconds 4] [--passes 12]
+
+(a file is opened so that no splash screen covers the view; its objects are replaced.)
+
+A splat figure (a head on a neck, ``--count`` Gaussians, imported Y-up) gets an anchor
+on the neck and a drag handle on the head, Live on. For each mode (Solid with Points,
+Solid with Quality, Material Preview with Quality, Rendered) a timer moves the drag
+handle on every pass of Blender's main loop, as the mouse moves it during a grab, for
+``--seconds``; then the handle rests until the release has been solved and written.
+Recorded per mode: the main loop's pass time while dragging (the redraw dominates it),
+live steps per second, release solves started while the handle was still moving,
+whether the release was written after it stopped, and a screenshot taken mid-drag
+(with the Live indicator). Writes DIR/results.json.
+"""
+
+import os
+import statistics
+import sys
+import time
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from window_steps import open_sidebar_tab, run_steps, screenshot, view3d  # noqa: E402
+
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+
+
+def arg(name, default):
+    return type(default)(ARGS[ARGS.index(name) + 1]) if name in ARGS else default
+
+
+OUT, COUNT, SECONDS, PASSES = arg("--out", ""), arg("--count", 150_000), arg("--seconds", 4.0), arg("--passes", 12)
+MODES = [("SOLID", False), ("SOLID", True), ("MATERIAL", True), ("RENDERED", True)]
+RESULTS = {"count": COUNT, "seconds": SECONDS, "modes": []}
+STEP_Z = 0.004  # m per main-loop pass: a slow, steady drag
+
+
+def prepare():
+    import addon_utils
+    from mathutils import Vector
+
+    from arap_gs import samples
+    from arap_gs.blender import api
+
+    assert addon_utils.enable("arap_gs", default_set=True) is not None
+    for o in list(bpy.data.objects):  # the opened file's objects (the window stays)
+        bpy.data.objects.remove(o)
+    obj = api.new_splat_object(samples.head_on_neck(COUNT), "Figure", axis="Y_UP")
+    obj.arap_gs.nodes = 3000
+    api.add_handle(obj, "ANCHOR", location=tuple(obj.matrix_world @ Vector((0, 0.15, 0))), radius=0.2)
+    api.add_handle(obj, "DRAG", location=tuple(obj.matrix_world @ Vector((0, 0.9, 0))), radius=0.3)
+    window, area, regions = view3d()
+    area.spaces.active.show_region_ui = True
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        bpy.ops.view3d.view_axis(type="FRONT")
+        bpy.ops.view3d.view_persportho()  # back to perspective, looking at the face
+        bpy.ops.view3d.view_selected()
+    bpy.context.view_layer.objects.active = obj
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    obj.arap_gs.live = True
+
+
+def drag_handle():
+    return bpy.data.objects["Figure.drag"]
+
+
+class Drag:
+    """One mode's drag: moves the handle from a timer on every main-loop pass and watches live mode."""
+
+    def __init__(self, shading, quality):
+        self.shading, self.quality = shading, quality
+        self.passes, self.jobs, self.live_steps = [], set(), 0
+        self.start = None
+        self.record = {"shading": shading, "display": "quality" if quality else "points"}
+
+    def set_mode(self):
+        _, area, _ = view3d()
+        area.spaces.active.shading.type = self.shading
+        bpy.data.objects["Figure"].arap_gs.display_quality = self.quality
+
+    def begin(self):
+        from arap_gs.blender import live
+
+        live.wait_for_releases()
+        self._tick = live.tick
+        live.tick = self._counting_tick  # the live timer looks tick up on the module at every call
+        self.start = time.monotonic()
+        bpy.app.timers.register(self._move, first_interval=0.0)
+
+    def _counting_tick(self, now=None):
+        done = self._tick(now)
+        from arap_gs.blender import live
+
+        if done.get("Figure") == "live":
+            self.live_steps += 1
+        job = live._pending.get("Figure", {}).get("job")
+        if job is not None and self.moving():
+            self.jobs.add(id(job))
+        return done
+
+    def moving(self):
+        """Drags for ``--seconds`` and at least ``--passes`` passes of the main loop."""
+        return self.start is not None and (time.monotonic() - self.start < SECONDS or len(self.passes) <= PASSES)
+
+    def _move(self):
+        self.passes.append(time.monotonic())
+        if not self.moving():
+            return None
+        handle = drag_handle()
+        handle.location.z += STEP_Z if int(time.monotonic() - self.start) % 2 == 0 else -STEP_Z
+        if len(self.passes) == PASSES // 2:
+            self.record["screenshot"] = screenshot(os.path.join(OUT, f"drag_{self.shading.lower()}_"
+                                                                     f"{self.record['display']}.png"))
+        return 0.0
+
+    def finished(self):
+        """Waits for the release after the drag; False while it is not written yet."""
+        from arap_gs.blender import live
+
+        if self.moving():
+            return False
+        status = live.ui_state.LIVE_STATUS.get("Figure", {}).get("state")
+        waited = time.monotonic() - self.passes[-1]
+        if status != "full" and waited < 30:
+            return False
+        live.tick = self._tick
+        gaps = np.diff(self.passes)
+        self.record.update(
+            pass_s=float(statistics.median(gaps)) if len(gaps) else None, live_steps=self.live_steps,
+            live_steps_per_s=self.live_steps / (self.passes[-1] - self.start), releases_started_while_moving=len(self.jobs),
+            released_after_s=waited, release_written=status == "full")
+        RESULTS["modes"].append(self.record)
+        return True
+
+
+def steps_for(shading, quality):
+    drag = Drag(shading, quality)
+    name = f"{shading.lower()}_{'quality' if quality else 'points'}"
+    return [(0.5, _named(drag.set_mode, f"show_{name}")), (2.0, _named(drag.begin, f"drag_{name}")),
+            (0.5, _named(drag.finished, f"release_{name}"))]
+
+
+def _named(step, name):
+    def run():
+        return step()
+    run.__name__ = name
+    return run
+
+
+def sidebar_screenshot():
+    RESULTS["sidebar"] = screenshot(os.path.join(OUT, "sidebar.png"))
+    _, _, regions = view3d()
+    RESULTS["sidebar_region"] = [regions["UI"].x, regions["UI"].y, regions["UI"].width, regions["UI"].height]
+
+
+STEPS = [(1.0, prepare), (1.0, open_sidebar_tab)]
+for shading, quality in MODES:
+    STEPS += steps_for(shading, quality)
+STEPS.append((1.0, sidebar_screenshot))
+run_steps(STEPS, RESULTS, OUT)
