@@ -6,6 +6,9 @@ no per-tile sorting, no alpha boxes. Gaussians are composited one at a time in a
 overlaps; that tile rule is the only trace of tiles, because the standard rasterizer evaluates a
 Gaussian at every pixel of each tile it is binned into (so pixels a little beyond 3 sigma do count).
 
+Cameras are pinholes (u = fx x/z + cx) or orthographic (u = fx x + cx, fx in pixels per world unit:
+parallel rays along the camera's +z, a constant Jacobian, every Gaussian's colour seen along that axis).
+
 Scenes here are plain dicts of float64 arrays so that finite differences can perturb them:
 means (N,3), log_scales (N,3), rotations (N,4) wxyz, opacity (N,) logits, f_dc (N,3),
 f_rest (N,3M) channel-major, sh_degree.
@@ -36,13 +39,16 @@ class RefCamera:
     cy: float
     R: np.ndarray  # (3,3) world-to-camera
     t: np.ndarray  # (3,)
+    orthographic: bool = False
 
     @classmethod
     def from_camera(cls, cam):
-        return cls(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, np.array(cam.R_wc), np.array(cam.t_wc))
+        return cls(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, np.array(cam.R_wc), np.array(cam.t_wc),
+                   bool(cam.orthographic))
 
     def to_camera(self, arap_gs):
-        return arap_gs.Camera(self.width, self.height, self.fx, self.fy, self.cx, self.cy, self.R, self.t)
+        return arap_gs.Camera(self.width, self.height, self.fx, self.fy, self.cx, self.cy, self.R, self.t,
+                              orthographic=self.orthographic)
 
 
 def scene_dict(scene):
@@ -102,10 +108,43 @@ def sh_colour(d, dirs, degree):
     return colour + 0.5
 
 
+def pinhole_projection(t, zs, cam):
+    """(N,2,3) Jacobians of (fx x/z, fy y/z) and the pixel centres u, v of camera-space points t."""
+    # graphdeco clamps x/z to 1.3 tan(fov/2); with an off-centre principal point (gsplat's form):
+    # (W - cx)/fx + 0.3 tan(fovx/2) to the right and cx/fx + 0.3 tan(fovx/2) to the left.
+    tanx, tany = 0.5 * cam.width / cam.fx, 0.5 * cam.height / cam.fy
+    xz = np.clip(t[:, 0] / zs, -(cam.cx / cam.fx + 0.3 * tanx), (cam.width - cam.cx) / cam.fx + 0.3 * tanx)
+    yz = np.clip(t[:, 1] / zs, -(cam.cy / cam.fy + 0.3 * tany), (cam.height - cam.cy) / cam.fy + 0.3 * tany)
+    J = np.zeros((len(t), 2, 3))
+    J[:, 0, 0] = cam.fx / zs
+    J[:, 0, 2] = -cam.fx * xz / zs
+    J[:, 1, 1] = cam.fy / zs
+    J[:, 1, 2] = -cam.fy * yz / zs
+    return J, cam.fx * t[:, 0] / zs + cam.cx, cam.fy * t[:, 1] / zs + cam.cy
+
+
+def orthographic_projection(t, zs, cam):
+    """The same for the parallel projection (fx x + cx, fy y + cy): J = [[fx, 0, 0], [0, fy, 0]] everywhere,
+    depth does not enter (nothing to clamp)."""
+    J = np.zeros((len(t), 2, 3))
+    J[:, 0, 0] = cam.fx
+    J[:, 1, 1] = cam.fy
+    return J, cam.fx * t[:, 0] + cam.cx, cam.fy * t[:, 1] + cam.cy
+
+
+def view_directions(means, cam):
+    """(N,3) unit directions the SH are evaluated along: from the camera centre to each mean (pinhole),
+    or the camera's +z axis in world coordinates for all of them (orthographic: parallel rays)."""
+    if cam.orthographic:
+        axis = cam.R.T @ np.array([0.0, 0.0, 1.0])
+        return np.tile(axis / np.linalg.norm(axis), (len(means), 1))
+    dirs = means - (-cam.R.T @ cam.t)
+    return dirs / np.linalg.norm(dirs, axis=1, keepdims=True)
+
+
 def project(d, cam, sh_degree=3):
     """Per-Gaussian screen-space quantities (dict of arrays) and the visibility mask."""
     means = d["means"]
-    n = len(means)
     t = means @ cam.R.T + cam.t
     z = t[:, 2]
     front = z > 0.2
@@ -114,16 +153,7 @@ def project(d, cam, sh_degree=3):
     s2 = np.exp(2 * d["log_scales"])
     cov = np.einsum("nij,nj,nkj->nik", rot, s2, rot)
     cov_c = cam.R @ cov @ cam.R.T
-    # graphdeco clamps x/z to 1.3 tan(fov/2); with an off-centre principal point (gsplat's form):
-    # (W - cx)/fx + 0.3 tan(fovx/2) to the right and cx/fx + 0.3 tan(fovx/2) to the left.
-    tanx, tany = 0.5 * cam.width / cam.fx, 0.5 * cam.height / cam.fy
-    xz = np.clip(t[:, 0] / zs, -(cam.cx / cam.fx + 0.3 * tanx), (cam.width - cam.cx) / cam.fx + 0.3 * tanx)
-    yz = np.clip(t[:, 1] / zs, -(cam.cy / cam.fy + 0.3 * tany), (cam.height - cam.cy) / cam.fy + 0.3 * tany)
-    J = np.zeros((n, 2, 3))
-    J[:, 0, 0] = cam.fx / zs
-    J[:, 0, 2] = -cam.fx * xz / zs
-    J[:, 1, 1] = cam.fy / zs
-    J[:, 1, 2] = -cam.fy * yz / zs
+    J, u, v = (orthographic_projection if cam.orthographic else pinhole_projection)(t, zs, cam)
     cov2 = J @ cov_c @ J.transpose(0, 2, 1) + 0.3 * np.eye(2)
     a, b, c = cov2[:, 0, 0], cov2[:, 0, 1], cov2[:, 1, 1]
     det = a * c - b * b
@@ -131,8 +161,6 @@ def project(d, cam, sh_degree=3):
     det = np.where(ok, det, 1.0)
     mid = 0.5 * (a + c)
     radius = np.ceil(3 * np.sqrt(mid + np.sqrt(np.maximum(0.1, mid * mid - det))))
-    u = cam.fx * t[:, 0] / zs + cam.cx
-    v = cam.fy * t[:, 1] / zs + cam.cy
     gx, gy = -(-cam.width // TILE), -(-cam.height // TILE)
     # graphdeco's getRect works on the pixel-index centre (u - 0.5, v - 0.5).
     tx0 = np.clip(np.floor((u - 0.5 - radius) / TILE), 0, gx)
@@ -140,10 +168,7 @@ def project(d, cam, sh_degree=3):
     ty0 = np.clip(np.floor((v - 0.5 - radius) / TILE), 0, gy)
     ty1 = np.clip(np.floor((v - 0.5 + radius + TILE - 1) / TILE), 0, gy)
     ok &= (tx1 > tx0) & (ty1 > ty0)
-    centre = -cam.R.T @ cam.t
-    dirs = means - centre
-    dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
-    raw = sh_colour(d, dirs, min(sh_degree, d["sh_degree"]))
+    raw = sh_colour(d, view_directions(means, cam), min(sh_degree, d["sh_degree"]))
     return {
         "ok": ok, "u": u, "v": v, "z": z, "A": c / det, "B": -b / det, "C": a / det,
         "opacity": 1 / (1 + np.exp(-d["opacity"])), "colour": np.maximum(raw, 0), "clamped": raw < 0,
@@ -227,6 +252,25 @@ def look_at(eye, target, up, width, height, fov_x_deg):
     R = np.stack([right, down, fwd])
     fx = 0.5 * width / np.tan(np.radians(fov_x_deg) / 2)
     return RefCamera(width, height, fx, fx, width / 2, height / 2, R, -R @ eye)
+
+
+def ortho_look_at(eye, target, up, width, height, pixels_per_unit):
+    """An orthographic RefCamera at ``eye`` looking at ``target`` (which lands on the image centre)."""
+    cam = look_at(eye, target, up, width, height, 90.0)
+    cam.fx = cam.fy = float(pixels_per_unit)
+    cam.orthographic = True
+    return cam
+
+
+def ortho_framing_camera(means, width, height, direction, up, fill=1.0):
+    """An orthographic camera looking along ``direction`` at the bulk of ``means`` so that it fills the
+    view, placed 1 unit behind the farthest Gaussian (orthographic cameras cull z <= 0.2 like pinholes)."""
+    centre = np.median(means, axis=0)
+    radius = np.percentile(np.linalg.norm(means - centre, axis=1), 90)
+    behind = np.linalg.norm(means - centre, axis=1).max() + 1.0
+    direction = np.asarray(direction, np.float64)
+    eye = centre - behind * direction / np.linalg.norm(direction)
+    return ortho_look_at(eye, centre, up, width, height, fill * 0.5 * min(width, height) / radius)
 
 
 def framing_camera(means, width, height, direction, up, fov_x_deg=50.0, fill=1.0):

@@ -8,7 +8,11 @@ The reference is written here from Blender's own description of a camera, not fr
   dimension follows the image aspect ``width * pixel_aspect_x : height * pixel_aspect_y``; AUTO fits
   the larger of the two; the lens shift moves the frame by ``shift * D * sensor / lens``;
 - the frame becomes a 4x4 OpenGL frustum (``perspective_m4``) in Blender camera space (looking along
-  -Z, +Y up); NDC (-1, -1) is the image's bottom-left corner.
+  -Z, +Y up); NDC (-1, -1) is the image's bottom-left corner;
+- an orthographic camera's frame is the same at every depth: the fitted dimension spans ``ortho_scale``
+  world units, the other follows the aspect, the shift moves it by ``shift * ortho_scale``; it becomes
+  ``orthographic_m4`` (P33 = 1). A free orthographic 3D view clips at [-clip_end/2, clip_end/2] around
+  its eye, so it draws what lies behind the eye too.
 
 Pixels of the OpenCV camera: u from the left edge, v from the top edge, pixel (i, j) centred at
 (i + 0.5, j + 0.5); so u = (ndc_x + 1) / 2 * W, v = (1 - ndc_y) / 2 * H.
@@ -237,8 +241,129 @@ def test_viewport_camera_reads_the_window_matrix(fit, resolution, aspect, shift)
     np.testing.assert_allclose(projected[:, 2], expected_depth, rtol=1e-12)
 
 
-def test_orthographic_viewport_is_refused():
-    ortho = np.diag([0.5, 0.5, -0.02, 1.0])
-    ortho[2, 3] = -1.0
-    with pytest.raises(ValueError, match="the view is orthographic: the splat renderer draws perspective views only"):
-        bc.viewport_intrinsics(ortho, 320, 240)
+# --------------------------------------------------------------------------------------------------
+# orthographic cameras and views
+
+
+def ortho_view_frame(cam):
+    """(left, right, bottom, top) of an orthographic camera's visible rectangle (the same at any depth)."""
+    aspx, aspy = cam.width * cam.pixel_aspect_x, cam.height * cam.pixel_aspect_y
+    fit = cam.sensor_fit if cam.sensor_fit != "AUTO" else ("HORIZONTAL" if aspx >= aspy else "VERTICAL")
+    span = cam.ortho_scale  # the fitted dimension
+    half_x, half_y = (0.5 * span, 0.5 * span * aspy / aspx) if fit == "HORIZONTAL" else \
+                     (0.5 * span * aspx / aspy, 0.5 * span)
+    sx, sy = cam.shift_x * span, cam.shift_y * span
+    return sx - half_x, sx + half_x, sy - half_y, sy + half_y
+
+
+def orthographic(left, right, bottom, top, near, far):
+    """OpenGL's orthographic matrix (Blender's orthographic_m4)."""
+    return np.array([
+        [2 / (right - left), 0, 0, -(right + left) / (right - left)],
+        [0, 2 / (top - bottom), 0, -(top + bottom) / (top - bottom)],
+        [0, 0, -2 / (far - near), -(far + near) / (far - near)],
+        [0, 0, 0, 1]])
+
+
+def ortho_blender_pixels(cam, window, world_points):
+    """(N, 2) pixels and (N,) depths in front of the eye of an orthographic view (clip w = 1)."""
+    eye = np.c_[world_points, np.ones(len(world_points))] @ view_matrix(cam).T
+    ndc = (eye @ window.T)[:, :2]
+    return np.c_[(ndc[:, 0] + 1) / 2 * cam.width, (1 - ndc[:, 1]) / 2 * cam.height], -eye[:, 2]
+
+
+def ortho_points(cam, count, seed, depths=(1.0, 20.0)):
+    """World points inside an orthographic camera's view at depths in the given range."""
+    rng = np.random.default_rng(seed)
+    left, right, bottom, top = ortho_view_frame(cam)
+    eye = np.c_[rng.uniform(left, right, count), rng.uniform(bottom, top, count), -rng.uniform(*depths, count)]
+    return (np.c_[eye, np.ones(count)] @ np.linalg.inv(view_matrix(cam)).T)[:, :3]
+
+
+def ortho_camera(fit, resolution, aspect, shift, matrix_world=None, ortho_scale=7.3):
+    cam = blender_camera(fit, resolution, aspect, shift, matrix_world)
+    cam.type, cam.ortho_scale = "ORTHO", ortho_scale
+    return cam
+
+
+@pytest.mark.parametrize("fit,resolution,aspect,shift", SETUPS)
+def test_orthographic_projection_matches_blenders_view(fit, resolution, aspect, shift):
+    cam = ortho_camera(fit, resolution, aspect, shift, camera_matrix(7, scale=(2.0, 0.5, 3.0)))
+    camera = bc.opencv_camera(cam, name="Camera")
+    assert camera.orthographic and (camera.width, camera.height) == resolution
+    points = ortho_points(cam, 300, seed=2)
+    expected_uv, expected_depth = ortho_blender_pixels(cam, orthographic(*ortho_view_frame(cam), NEAR, FAR), points)
+    assert ((expected_uv >= 0) & (expected_uv <= resolution)).all()
+    projected = camera.project(points)
+    np.testing.assert_allclose(projected[:, :2], expected_uv, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(projected[:, 2], expected_depth, rtol=1e-12)  # the camera stays where it is
+
+
+def test_orthographic_camera_intrinsics():
+    # AUTO fit on 1920 x 1080: ortho_scale 6 spans the 1920 columns, 320 pixels per unit; the lens is unused.
+    cam = bc.BlenderCamera(np.eye(4), lens=0.0, sensor_width=36.0, sensor_height=24.0, sensor_fit="AUTO",
+                           type="ORTHO", ortho_scale=6.0)
+    np.testing.assert_allclose(bc.intrinsics(cam), (320.0, 320.0, 960.0, 540.0), rtol=1e-12)
+    # Shift (0.1, 0.1) moves the frame by a tenth of the width (192 px), as for a perspective camera.
+    cam.shift_x = cam.shift_y = 0.1
+    np.testing.assert_allclose(bc.intrinsics(cam), (320.0, 320.0, 768.0, 732.0), rtol=1e-12)
+    # A tall image: AUTO fits the larger dimension, so 6 units span the 1920 rows.
+    cam = bc.BlenderCamera(np.eye(4), lens=50.0, sensor_width=36.0, sensor_height=24.0, sensor_fit="AUTO",
+                           width=1080, height=1920, type="ORTHO", ortho_scale=6.0)
+    np.testing.assert_allclose(bc.intrinsics(cam), (320.0, 320.0, 540.0, 960.0), rtol=1e-12)
+    # VERTICAL fit, pixels twice as wide as tall: 4 units span 480 rows (120 px per unit), 60 across.
+    cam = bc.BlenderCamera(np.eye(4), lens=35.0, sensor_width=36.0, sensor_height=20.0, sensor_fit="VERTICAL",
+                           width=640, height=480, pixel_aspect_x=2.0, pixel_aspect_y=1.0, type="ORTHO",
+                           ortho_scale=4.0)
+    np.testing.assert_allclose(bc.intrinsics(cam), (60.0, 120.0, 320.0, 240.0), rtol=1e-12)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("type", "PANO", r"camera: type must be 'PERSP' or 'ORTHO', got 'PANO'"),
+    ("ortho_scale", 0.0, r"camera: ortho_scale and resolution must be positive \(ortho_scale 0.0, 320x240\)"),
+    ("ortho_scale", -2.0, r"camera: ortho_scale and resolution must be positive \(ortho_scale -2.0, 320x240\)"),
+    ("width", 0, r"camera: ortho_scale and resolution must be positive \(ortho_scale 7.3, 0x240\)"),
+])
+def test_bad_orthographic_cameras_are_refused(field, value, message):
+    cam = ortho_camera("AUTO", (320, 240), (1, 1), (0, 0))
+    setattr(cam, field, value)
+    with pytest.raises(ValueError, match=message):
+        bc.opencv_camera(cam)
+
+
+def test_orthographic_viewport_intrinsics_by_hand():
+    # x_ndc = 0.5 x + 0.1, y_ndc = 0.25 y - 0.2 on 320 x 240: u = 160 (1 + 0.5 x + 0.1), v = 120 (1 - 0.25 y + 0.2)
+    P = np.array([[0.5, 0, 0, 0.1], [0, 0.25, 0, -0.2], [0, 0, -0.002, -1.0], [0, 0, 0, 1]])
+    np.testing.assert_allclose(bc.viewport_intrinsics(P, 320, 240), (80.0, 30.0, 176.0, 144.0), rtol=1e-12)
+    assert bc.ortho_near_plane(P) == pytest.approx(0.0, abs=1e-12)  # n = (P23 + 1) / P22
+    view = bc.viewport_camera(np.eye(4), P, 320, 240)
+    assert view.orthographic and view.name == "viewport"
+    # moved back 0.2 - n = 0.2 along its axis (Blender's -Z): the near clip plane is the renderer's near limit
+    np.testing.assert_allclose(view.center, (0.0, 0.0, 0.2), atol=1e-12)
+    np.testing.assert_allclose(view.project(np.array([[1.0, 2.0, -3.0]])), [[256.0, 84.0, 3.2]], atol=1e-12)
+
+
+@pytest.mark.parametrize("fit,resolution,aspect,shift", SETUPS)
+def test_orthographic_viewport_camera_reads_the_window_matrix(fit, resolution, aspect, shift):
+    # A free orthographic 3D view with clip_end 1000 clips at depths [-500, 500]: it draws points behind
+    # its eye too, and so must the camera, moved back 500.2 along its axis by default.
+    cam = ortho_camera(fit, resolution, aspect, shift, camera_matrix(19))
+    window = orthographic(*ortho_view_frame(cam), -500.0, 500.0)
+    points = ortho_points(cam, 100, seed=20, depths=(-450.0, 20.0))
+    expected_uv, expected_depth = ortho_blender_pixels(cam, window, points)
+    assert (expected_depth < 0).any()
+    for distance, shift_by in ((None, 500.2), (10.0, 10.0)):
+        view = bc.viewport_camera(view_matrix(cam), window, *resolution, ortho_distance=distance)
+        assert view.orthographic
+        projected = view.project(points)
+        np.testing.assert_allclose(projected[:, :2], expected_uv, rtol=0, atol=1e-8)
+        np.testing.assert_allclose(projected[:, 2], expected_depth + shift_by, rtol=1e-12, atol=1e-9)
+
+
+def test_a_window_matrix_that_is_neither_kind_is_refused():
+    P = np.eye(4)
+    P[3] = (0, 0, 0.5, 0.5)
+    with pytest.raises(ValueError, match=r"window_matrix: last row \[0.0, 0.0, 0.5, 0.5\] is neither perspective"):
+        bc.viewport_camera(np.eye(4), P, 320, 240)
+    with pytest.raises(ValueError, match="ortho_distance: must be finite"):
+        bc.viewport_camera(np.eye(4), orthographic(-1, 1, -1, 1, 0.1, 10), 320, 240, ortho_distance=float("inf"))

@@ -1,8 +1,12 @@
-"""Cameras: the pinhole :class:`Camera`, dataset loaders and orbit cameras.
+"""Cameras: the :class:`Camera` (pinhole, or orthographic), dataset loaders and orbit cameras.
 
 Conventions (docs/cameras_and_images.md): OpenCV camera axes (x right, y down,
 looking along +z); pose stored world-to-camera (``p_cam = R_wc @ p + t_wc``);
-pixel (i, j) has its centre at (i + 0.5, j + 0.5), as in COLMAP.
+pixel (i, j) has its centre at (i + 0.5, j + 0.5), as in COLMAP. A pinhole
+projects u = fx x/z + cx; ``Camera(..., orthographic=True)`` projects
+u = fx x + cx (fx, fy in pixels per world unit) and must be placed behind what
+it should see (the renderer culls camera z <= 0.2). Every loader, orbit and
+look-at camera is a pinhole.
 
 Supported camera files (:func:`load_cameras` detects which):
 
@@ -176,7 +180,8 @@ def look_at(eye, target, up=(0.0, -1.0, 0.0), width=512, height=512, fov_x_deg=5
 
 
 def resize_camera(camera, width, height):
-    """The same camera for an image of another size (intrinsics scaled per axis)."""
+    """The same camera for an image of another size (intrinsics scaled per axis; an orthographic
+    camera stays orthographic, its pixels per unit scaled likewise)."""
     return core().resized_camera(camera, _positive_int(width, "width"), _positive_int(height, "height"))
 
 

@@ -1,4 +1,4 @@
-// The pinhole Camera (OpenCV axes, world-to-camera pose).
+// The Camera (OpenCV axes, world-to-camera pose): pinhole, or orthographic.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -23,20 +23,24 @@ void check_camera(const Camera& c) {
 
 void bind_camera(py::module_& m) {
   py::class_<Camera>(m, "Camera",
-                     "Pinhole camera. OpenCV axes (x right, y down, looks along +z); pose is world-to-camera "
-                     "(p_cam = R_wc p + t_wc); pixel (i, j) has its centre at (i + 0.5, j + 0.5).")
+                     "Camera. OpenCV axes (x right, y down, looks along +z); pose is world-to-camera "
+                     "(p_cam = R_wc p + t_wc); pixel (i, j) has its centre at (i + 0.5, j + 0.5). "
+                     "Pinhole: u = fx x/z + cx; orthographic=True: u = fx x + cx with fx in pixels per world "
+                     "unit (place it behind the scene: z <= 0.2 is culled).")
       .def(py::init([](int width, int height, double fx, double fy, double cx, double cy,
-                       const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& t_wc, const std::string& name) {
+                       const Eigen::Matrix3d& R_wc, const Eigen::Vector3d& t_wc, const std::string& name,
+                       bool orthographic) {
              Camera c;
              c.width = width; c.height = height;
              c.fx = fx; c.fy = fy; c.cx = cx; c.cy = cy;
              c.R_wc = R_wc; c.t_wc = t_wc; c.name = name;
+             c.orthographic = orthographic;
              check_camera(c);
              return c;
            }),
            py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
            py::arg("R_wc") = Eigen::Matrix3d::Identity(), py::arg("t_wc") = Eigen::Vector3d::Zero(),
-           py::arg("name") = "")
+           py::arg("name") = "", py::kw_only(), py::arg("orthographic") = false)
       .def_readwrite("width", &Camera::width)
       .def_readwrite("height", &Camera::height)
       .def_readwrite("fx", &Camera::fx)
@@ -46,6 +50,8 @@ void bind_camera(py::module_& m) {
       .def_readwrite("R_wc", &Camera::R_wc, "(3,3) world-to-camera rotation")
       .def_readwrite("t_wc", &Camera::t_wc, "(3,) world-to-camera translation")
       .def_readwrite("name", &Camera::name, "image file name when the camera comes from a dataset")
+      .def_readwrite("orthographic", &Camera::orthographic,
+                     "True: parallel projection u = fx x + cx, v = fy y + cy (fx, fy in pixels per world unit)")
       .def_property_readonly("center", &Camera::center, "(3,) camera centre in world coordinates")
       .def(
           "project",
@@ -57,8 +63,9 @@ void bind_camera(py::module_& m) {
             auto out = uvz.mutable_unchecked<2>();
             for (py::ssize_t i = 0; i < n; ++i) {
               const Eigen::Vector3d p = c.to_camera({in(i, 0), in(i, 1), in(i, 2)});
-              out(i, 0) = c.fx * p.x() / p.z() + c.cx;
-              out(i, 1) = c.fy * p.y() / p.z() + c.cy;
+              const Eigen::Vector2d uv = c.pixel_of(p);
+              out(i, 0) = uv.x();
+              out(i, 1) = uv.y();
               out(i, 2) = p.z();
             }
             return uvz;
@@ -66,7 +73,8 @@ void bind_camera(py::module_& m) {
           py::arg("points"), "(N,3) world points -> (N,3) of pixel u, v and camera depth z")
       .def("__repr__", [](const Camera& c) {
         return "<Camera " + std::to_string(c.width) + "x" + std::to_string(c.height) +
-               " fx=" + std::to_string(c.fx) + (c.name.empty() ? "" : " '" + c.name + "'") + ">";
+               " fx=" + std::to_string(c.fx) + (c.orthographic ? " orthographic" : "") +
+               (c.name.empty() ? "" : " '" + c.name + "'") + ">";
       });
 }
 

@@ -228,10 +228,12 @@ std::vector<DaiView> project_dai_views(const std::vector<Camera>& cameras, const
     throw InputError("dai: " + std::to_string(cameras.size()) + " cameras, " + std::to_string(originals.size()) +
                      " original and " + std::to_string(edited.size()) + " edited renders: give one of each per view");
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  // Behind the camera (z <= 0): reported as outside, for an orthographic camera too (it is placed
+  // behind what it sees, as for rendering).
   auto project = [nan](const Camera& c, const Eigen::Vector3d& X) -> Eigen::Vector2d {
     const Eigen::Vector3d pc = c.to_camera(X);
     if (!(pc.z() > 0)) return {nan, nan};
-    return {c.fx * pc.x() / pc.z() + c.cx, c.fy * pc.y() / pc.z() + c.cy};
+    return c.pixel_of(pc);
   };
   std::vector<DaiView> views(cameras.size());
   for (size_t v = 0; v < cameras.size(); ++v) {

@@ -90,10 +90,14 @@ std::vector<int64_t> other_rows(const std::vector<int64_t>& rows, int64_t count)
 
 double camera_extent(const std::vector<Camera>& cameras, double fallback) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& c : cameras) mean += c.center();
-  mean /= double(cameras.size());
+  int pinholes = 0;
+  for (const auto& c : cameras)
+    if (!c.orthographic) mean += c.center(), ++pinholes;
+  if (pinholes == 0) return fallback;
+  mean /= double(pinholes);
   double radius = 0;
-  for (const auto& c : cameras) radius = std::max(radius, (c.center() - mean).norm());
+  for (const auto& c : cameras)
+    if (!c.orthographic) radius = std::max(radius, (c.center() - mean).norm());
   return radius * 1.1 > 1e-9 ? radius * 1.1 : fallback;
 }
 

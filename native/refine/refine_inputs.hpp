@@ -27,7 +27,9 @@ std::vector<int64_t> moved_rows(const GaussianScene& original, const GaussianSce
 std::vector<int64_t> other_rows(const std::vector<int64_t>& rows, int64_t count);
 
 // 3DGS's scene extent: 1.1 x the largest distance of a camera centre from the cameras' mean centre.
-// With one camera (or coincident ones) that is 0; then `fallback` is returned.
+// With one camera (or coincident ones) that is 0; then `fallback` is returned. Orthographic cameras
+// do not count: where one sits along its axis is arbitrary (anywhere behind the scene), so its centre
+// says nothing about the scene's size; with no pinhole camera `fallback` is returned.
 double camera_extent(const std::vector<Camera>& cameras, double fallback);
 
 // Diagonal of the bounding box of the given rows' centres.

@@ -50,13 +50,14 @@ struct ParamGrad {
   double f_rest[3 * (kMaxShCoeffs - 1)];  // colour_backward writes the source's 3M entries
 };
 
-// Colour: SH coefficients and, through the view direction, the mean.
+// Colour: SH coefficients and, through the view direction, the mean (a pinhole's only: an orthographic
+// camera sees every Gaussian along its fixed axis, so the colour does not depend on the mean).
 void colour_backward(const GaussianParams& p, const ProjectionCamera& cam, int degree, const Vector3d& v_rgb,
                      ParamGrad& out) {
   double basis[kMaxShCoeffs], d_basis[kMaxShCoeffs][3];
   const Vector3d ray = p.mean - cam.centre;
   const double len = ray.norm();
-  const Vector3d dir = ray / len;
+  const Vector3d dir = cam.orthographic ? cam.view_axis : Vector3d(ray / len);
   sh_basis_with_gradient(dir, degree, basis, d_basis);
   const Vector3d raw = sh_colour_raw(basis, degree, p.f_dc, p.f_rest, p.rest_per_channel);
   const int used = sh_coeff_count(degree);
@@ -72,7 +73,7 @@ void colour_backward(const GaussianParams& p, const ProjectionCamera& cam, int d
       v_dir += coef * Vector3d(d_basis[k][0], d_basis[k][1], d_basis[k][2]);
     }
   }
-  out.mean += (v_dir - dir * dir.dot(v_dir)) / len;
+  if (!cam.orthographic) out.mean += (v_dir - dir * dir.dot(v_dir)) / len;
 }
 
 // d/dJ of the clamped Jacobian -> d/dt (true derivative: no gradient through x/z where it is clamped).
@@ -103,17 +104,25 @@ Vector4d quaternion_backward(const SplatGeometry& g, const Matrix3d& v_R) {
   return (v_unit - g.q * g.q.dot(v_unit)) / g.quat_norm;
 }
 
+// d/dt of the pixel centre: (fx x/z + cx, fy y/z + cy) for a pinhole, (fx x + cx, fy y + cy) orthographic.
+Vector3d centre_backward(const SplatGeometry& g, const ProjectionCamera& cam, const Grad2D& v2) {
+  if (cam.orthographic) return Vector3d(v2.u * cam.fx, v2.v * cam.fy, 0);
+  const double tz = g.t.z();
+  return Vector3d(v2.u * cam.fx / tz, v2.v * cam.fy / tz,
+                  -v2.u * cam.fx * g.t.x() / (tz * tz) - v2.v * cam.fy * g.t.y() / (tz * tz));
+}
+
 // Geometry: pixel centre and conic -> mean, log-scales, quaternion.
 void geometry_backward(const SplatGeometry& g, const ProjectionCamera& cam, const Grad2D& v2, ParamGrad& out) {
-  const double tz = g.t.z();
-  Vector3d v_t(v2.u * cam.fx / tz, v2.v * cam.fy / tz,
-               -v2.u * cam.fx * g.t.x() / (tz * tz) - v2.v * cam.fy * g.t.y() / (tz * tz));
+  Vector3d v_t = centre_backward(g, cam, v2);
   Matrix2d G;
   G << v2.A, 0.5 * v2.B, 0.5 * v2.B, v2.C;
   const Matrix2d V = -g.conic * G * g.conic;  // d/d(cov2d)
-  const Eigen::Matrix<double, 2, 3> v_J = 2.0 * V * g.J * g.cov_cam;
   const Matrix3d v_cov_cam = g.J.transpose() * V * g.J;
-  v_t += jacobian_backward(g, cam, v_J);
+  if (!cam.orthographic) {  // an orthographic J is constant: no gradient through it
+    const Eigen::Matrix<double, 2, 3> v_J = 2.0 * V * g.J * g.cov_cam;
+    v_t += jacobian_backward(g, cam, v_J);
+  }
   out.mean += cam.R.transpose() * v_t;
   const Matrix3d v_cov = cam.R.transpose() * v_cov_cam * cam.R;  // world covariance
   const Matrix3d M = g.rotation * g.scale.asDiagonal();

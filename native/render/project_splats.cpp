@@ -51,7 +51,7 @@ void alpha_extent(const SplatGeometry& g, double opacity, ProjectedSplat& out) {
 
 void splat_colour(const GaussianParams& p, const ProjectionCamera& cam, int degree, ProjectedSplat& out) {
   double basis[kMaxShCoeffs];
-  const Eigen::Vector3d dir = (p.mean - cam.centre).normalized();
+  const Eigen::Vector3d dir = view_direction(p.mean, cam);
   sh_basis(dir, degree, basis);
   const Eigen::Vector3d c = sh_colour_raw(basis, degree, p.f_dc, p.f_rest, p.rest_per_channel);
   for (int ch = 0; ch < 3; ++ch) out.rgb[ch] = float(std::max(c[ch] + 0.5, 0.0));

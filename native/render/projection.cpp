@@ -17,6 +17,8 @@ ProjectionCamera make_projection_camera(const Camera& camera) {
   c.cy = camera.cy;
   c.width = camera.width;
   c.height = camera.height;
+  c.orthographic = camera.orthographic;
+  c.view_axis = camera.view_axis().normalized();
   const double tan_half_x = 0.5 * camera.width / camera.fx;
   const double tan_half_y = 0.5 * camera.height / camera.fy;
   const double margin = raster::kFovClamp - 1.0;
@@ -37,6 +39,10 @@ TileGrid make_tile_grid(int width, int height, const PixelRect& rect) {
   g.tx1 = (rect.x1 + raster::kTile - 1) / raster::kTile;
   g.ty1 = (rect.y1 + raster::kTile - 1) / raster::kTile;
   return g;
+}
+
+Eigen::Vector3d view_direction(const Eigen::Vector3d& mean, const ProjectionCamera& cam) {
+  return cam.orthographic ? cam.view_axis : (mean - cam.centre).normalized();
 }
 
 double sigmoid(double logit) { return 1.0 / (1.0 + std::exp(-float(logit))); }
@@ -68,8 +74,15 @@ Eigen::Matrix3d quaternion_matrix(const Eigen::Vector4d& q) {
 
 namespace {
 
-// The Jacobian of (fx x/z, fy y/z) with x/z and y/z clamped to the camera's limits.
+// The Jacobian of (fx x/z, fy y/z) with x/z and y/z clamped to the camera's limits; of (fx x, fy y) for
+// an orthographic camera, which is constant (nothing to clamp: no ray is oblique).
 void projection_jacobian(const ProjectionCamera& cam, SplatGeometry& g) {
+  if (cam.orthographic) {
+    g.clamped_x = g.clamped_y = false;
+    g.J << cam.fx, 0, 0,
+           0, cam.fy, 0;
+    return;
+  }
   const double z = g.t.z();
   const double xz = g.t.x() / z, yz = g.t.y() / z;
   const double cxz = std::clamp(xz, -cam.lim_x_neg, cam.lim_x_pos);
@@ -101,7 +114,10 @@ bool project_geometry(const GaussianParams& p, const ProjectionCamera& cam, Spla
   if (!(g.det > 0) || !std::isfinite(g.det)) return false;
   g.conic << g.cov2d(1, 1) / g.det, -g.cov2d(0, 1) / g.det,
              -g.cov2d(0, 1) / g.det, g.cov2d(0, 0) / g.det;
-  g.uv = {cam.fx * g.t.x() / g.t.z() + cam.cx, cam.fy * g.t.y() / g.t.z() + cam.cy};
+  if (cam.orthographic)
+    g.uv = {cam.fx * g.t.x() + cam.cx, cam.fy * g.t.y() + cam.cy};
+  else
+    g.uv = {cam.fx * g.t.x() / g.t.z() + cam.cx, cam.fy * g.t.y() / g.t.z() + cam.cy};
   return g.uv.allFinite() && std::isfinite(p.logit);
 }
 

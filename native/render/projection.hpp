@@ -18,9 +18,13 @@ struct ProjectionCamera {
   Eigen::Vector3d t;       // world-to-camera translation
   Eigen::Vector3d centre;  // camera centre, world
   double fx = 0, fy = 0, cx = 0, cy = 0;
-  // x/z is clamped to [-lim_x_neg, lim_x_pos] before it enters the Jacobian (y/z likewise): the
-  // graphdeco limit 1.3 tan(fov/2), generalised to an off-centre principal point as gsplat does
-  // ((W - cx)/fx + 0.3 tan(fovx/2) on the right, cx/fx + 0.3 tan(fovx/2) on the left).
+  // Orthographic: uv = (fx x + cx, fy y + cy), the Jacobian is the constant [[fx, 0, 0], [0, fy, 0]] (no
+  // clamp), and every Gaussian's SH is evaluated along `view_axis` (all rays are parallel).
+  bool orthographic = false;
+  Eigen::Vector3d view_axis = Eigen::Vector3d::UnitZ();  // the camera's +z in world coordinates, unit
+  // Pinhole only: x/z is clamped to [-lim_x_neg, lim_x_pos] before it enters the Jacobian (y/z
+  // likewise): the graphdeco limit 1.3 tan(fov/2), generalised to an off-centre principal point as gsplat
+  // does ((W - cx)/fx + 0.3 tan(fovx/2) on the right, cx/fx + 0.3 tan(fovx/2) on the left).
   double lim_x_neg = 0, lim_x_pos = 0, lim_y_neg = 0, lim_y_pos = 0;
   int width = 0, height = 0;
 };
@@ -61,7 +65,7 @@ struct SplatGeometry {
   Eigen::Matrix3d rotation;         // local-to-world rotation of q
   Eigen::Vector3d scale;            // exp(log_scale)
   Eigen::Matrix3d cov_cam;          // camera-space 3D covariance R (Rq S S Rq^T) R^T
-  Eigen::Matrix<double, 2, 3> J;    // projection Jacobian at the clamped x/z, y/z
+  Eigen::Matrix<double, 2, 3> J;    // projection Jacobian at the clamped x/z, y/z (orthographic: constant)
   bool clamped_x = false, clamped_y = false;
   Eigen::Matrix2d cov2d;            // J cov_cam J^T + 0.3 I
   double det = 0;                   // det(cov2d)
@@ -69,8 +73,13 @@ struct SplatGeometry {
   Eigen::Vector2d uv;               // pixel coordinates of the centre (pixel centres at i + 0.5)
 };
 
-// Fills `g`; false when the Gaussian is culled (camera z <= 0.2, det <= 0, or a non-finite value).
+// Fills `g`; false when the Gaussian is culled (camera z <= 0.2, det <= 0, or a non-finite value). The
+// near limit holds for orthographic cameras too: their z only orders the splats.
 bool project_geometry(const GaussianParams& p, const ProjectionCamera& cam, SplatGeometry& g);
+
+// The unit direction along which a Gaussian at `mean` is seen: from the camera centre to it for a
+// pinhole, the camera's axis for an orthographic camera.
+Eigen::Vector3d view_direction(const Eigen::Vector3d& mean, const ProjectionCamera& cam);
 
 // Opacity of a logit (float exp: the logits are float).
 double sigmoid(double logit);

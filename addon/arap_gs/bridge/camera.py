@@ -1,15 +1,17 @@
-"""Blender cameras as OpenCV pinhole cameras (:class:`arap_gs.Camera`).
+"""Blender cameras as OpenCV cameras (:class:`arap_gs.Camera`), perspective or orthographic.
 
 Blender's camera looks along its local -Z with +Y up; OpenCV's looks along +Z
 with +Y down, so the camera-to-world matrix gets its y and z axes flipped.
 Intrinsics follow Blender's own view-plane computation (sensor fit, pixel
-aspect, lens shift): at unit distance one pixel spans
+aspect, lens shift): one pixel spans
 
-    pixsize = sensor_size / (lens * viewfac)
+    pixsize = sensor_size / (lens * viewfac)     perspective, at unit distance
+    pixsize = ortho_scale / viewfac              orthographic, in world units
 
 with viewfac = width (horizontal fit) or height * pixel_aspect_y / pixel_aspect_x
 (vertical fit), and the shift moves the principal point by shift * viewfac
 pixel units. Pixel (i, j) has its centre at (i + 0.5, j + 0.5), row 0 at the top.
+An orthographic Camera's fx, fy are pixels per world unit (u = fx x + cx).
 """
 
 from dataclasses import dataclass
@@ -21,7 +23,9 @@ BLENDER_TO_OPENCV = np.diag([1.0, -1.0, -1.0, 1.0])
 
 @dataclass
 class BlenderCamera:
-    """The numbers of a Blender perspective camera and the render settings it is seen through."""
+    """The numbers of a Blender camera (perspective or orthographic) and the render settings it is seen
+    through. ``lens`` and the sensor size matter for "PERSP", ``ortho_scale`` (the width in world units
+    that the fitted sensor dimension spans) for "ORTHO"; the sensor fit applies to both."""
 
     matrix_world: np.ndarray    # (4, 4) camera-to-world, Blender camera axes (scale is ignored, as Blender does)
     lens: float                 # focal length, mm
@@ -34,6 +38,8 @@ class BlenderCamera:
     height: int = 1080
     pixel_aspect_x: float = 1.0
     pixel_aspect_y: float = 1.0
+    type: str = "PERSP"         # "PERSP" or "ORTHO" (Blender's camera.data.type)
+    ortho_scale: float = 6.0    # world units across the fitted dimension, "ORTHO" only (Blender's default)
 
 
 def _fit(cam):
@@ -44,16 +50,29 @@ def _fit(cam):
     return "HORIZONTAL" if wide else "VERTICAL"
 
 
-def intrinsics(cam):
-    """(fx, fy, cx, cy) in pixels."""
-    if cam.lens <= 0 or cam.width <= 0 or cam.height <= 0:
+def _check(cam):
+    if cam.type not in ("PERSP", "ORTHO"):
+        raise ValueError(f"camera: type must be 'PERSP' or 'ORTHO', got {cam.type!r} (the splat renderer "
+                         "draws perspective and orthographic cameras only)")
+    if cam.type == "PERSP" and (cam.lens <= 0 or cam.width <= 0 or cam.height <= 0):
         raise ValueError(f"camera: lens and resolution must be positive (lens {cam.lens}, "
                          f"{cam.width}x{cam.height})")
+    if cam.type == "ORTHO" and (not cam.ortho_scale > 0 or cam.width <= 0 or cam.height <= 0):
+        raise ValueError(f"camera: ortho_scale and resolution must be positive (ortho_scale {cam.ortho_scale}, "
+                         f"{cam.width}x{cam.height})")
+
+
+def intrinsics(cam):
+    """(fx, fy, cx, cy) in pixels (orthographic: fx, fy in pixels per world unit)."""
+    _check(cam)
     ycor = cam.pixel_aspect_y / cam.pixel_aspect_x
     fit = _fit(cam)
-    sensor = cam.sensor_height if cam.sensor_fit == "VERTICAL" else cam.sensor_width
     viewfac = cam.width if fit == "HORIZONTAL" else ycor * cam.height
-    pixsize = sensor / (cam.lens * viewfac)
+    if cam.type == "ORTHO":
+        pixsize = cam.ortho_scale / viewfac
+    else:
+        sensor = cam.sensor_height if cam.sensor_fit == "VERTICAL" else cam.sensor_width
+        pixsize = sensor / (cam.lens * viewfac)
     fx = 1.0 / pixsize
     fy = 1.0 / (pixsize * ycor)
     cx = 0.5 * cam.width - cam.shift_x * viewfac
@@ -79,30 +98,77 @@ def world_to_camera(cam, data_to_world=None):
 
 
 def opencv_camera(cam, data_to_world=None, name=""):
-    """An arap_gs.Camera seeing what the Blender camera sees."""
+    """An arap_gs.Camera seeing what the Blender camera sees.
+
+    An orthographic camera keeps its position: like Blender, the renderer draws only what lies in front
+    of it (camera z > 0.2)."""
     from ..cameras import Camera
 
     fx, fy, cx, cy = intrinsics(cam)
     R, t = world_to_camera(cam, data_to_world)
-    return Camera(int(cam.width), int(cam.height), fx, fy, cx, cy, R, t, name)
+    return Camera(int(cam.width), int(cam.height), fx, fy, cx, cy, R, t, name, orthographic=cam.type == "ORTHO")
+
+
+# The renderer culls camera z <= NEAR_Z (native/render/render_options.hpp, raster::kNearZ).
+NEAR_Z = 0.2
+
+
+def is_orthographic_window(window_matrix):
+    """True for an OpenGL orthographic matrix (last row 0 0 0 1), False for a perspective one
+    (last row 0 0 -1 0, as Blender builds them); ValueError for anything else."""
+    P = np.asarray(window_matrix, dtype=np.float64)
+    if P.shape != (4, 4) or not np.all(np.isfinite(P)):
+        raise ValueError(f"window_matrix: expected a finite 4x4 matrix, got shape {P.shape}")
+    if np.allclose(P[3], (0, 0, 0, 1), rtol=0, atol=1e-9):
+        return True
+    if abs(P[3, 3]) <= 1e-9:
+        return False
+    raise ValueError(f"window_matrix: last row {P[3].tolist()} is neither perspective (0, 0, -1, 0) nor "
+                     "orthographic (0, 0, 0, 1)")
 
 
 def viewport_intrinsics(window_matrix, width, height):
-    """(fx, fy, cx, cy) of a perspective OpenGL projection matrix (a 3D view's window_matrix).
+    """(fx, fy, cx, cy) of an OpenGL projection matrix (a 3D view's window_matrix).
 
-    x_ndc = P00 x/(-z) + P02 z/(-z) with the view looking along -z; in OpenCV
+    Perspective: x_ndc = P00 x/(-z) + P02 z/(-z) with the view looking along -z; in OpenCV
     axes (x, -y, -z) that is u = W/2 (1 + P00 x_cv/z_cv - P02), v = H/2 (1 + P11 y_cv/z_cv + P12).
+    Orthographic (P33 = 1): x_ndc = P00 x + P03, y_ndc = P11 y + P13, so u = W/2 (1 + P00 x_cv + P03),
+    v = H/2 (1 + P11 y_cv - P13): fx, fy in pixels per world unit.
     """
     P = np.asarray(window_matrix, dtype=np.float64)
-    if abs(P[3, 3]) > 1e-9:
-        raise ValueError("the view is orthographic: the splat renderer draws perspective views only")
+    if is_orthographic_window(P):
+        return (P[0, 0] * width / 2, P[1, 1] * height / 2, width / 2 * (1 + P[0, 3]), height / 2 * (1 - P[1, 3]))
     return (P[0, 0] * width / 2, P[1, 1] * height / 2, width / 2 * (1 - P[0, 2]), height / 2 * (1 + P[1, 2]))
 
 
-def viewport_camera(view_matrix, window_matrix, width, height):
-    """An arap_gs.Camera for a 3D view (view_matrix: world -> view, Blender camera axes)."""
+def ortho_near_plane(window_matrix):
+    """The near clip distance of an orthographic OpenGL matrix: P22 = -2/(f-n), P23 = -(f+n)/(f-n), so
+    n = (P23 + 1) / P22. Blender's orthographic 3D views clip at n = -clip_end / 2 (behind the eye)."""
+    P = np.asarray(window_matrix, dtype=np.float64)
+    if P[2, 2] == 0:
+        raise ValueError("window_matrix: P[2][2] is 0, so the matrix has no depth range")
+    return (P[2, 3] + 1) / P[2, 2]
+
+
+def viewport_camera(view_matrix, window_matrix, width, height, ortho_distance=None):
+    """An arap_gs.Camera for a 3D view (view_matrix: world -> view, Blender camera axes).
+
+    For an orthographic view the camera is moved back along its axis by ``ortho_distance`` world units
+    (it changes only the depths: rays are parallel), so that what lies behind the view's eye is drawn as
+    Blender draws it. None (the default) takes it from the window matrix's near clip plane n:
+    ``NEAR_Z - n``, which puts the renderer's near limit where Blender clips (clip_end / 2 + 0.2 for a
+    free orthographic view, whose clip range is [-clip_end/2, clip_end/2]; a distance no larger than
+    needed keeps the float32 depth order fine). Ignored for a perspective view.
+    """
     from ..cameras import Camera
 
     fx, fy, cx, cy = viewport_intrinsics(window_matrix, width, height)
     world_to_cv = BLENDER_TO_OPENCV @ np.asarray(view_matrix, dtype=np.float64)
-    return Camera(int(width), int(height), fx, fy, cx, cy, world_to_cv[:3, :3], world_to_cv[:3, 3], "viewport")
+    ortho = is_orthographic_window(window_matrix)
+    t = world_to_cv[:3, 3].copy()
+    if ortho:
+        distance = NEAR_Z - ortho_near_plane(window_matrix) if ortho_distance is None else float(ortho_distance)
+        if not np.isfinite(distance):
+            raise ValueError(f"ortho_distance: must be finite, got {ortho_distance!r}")
+        t[2] += distance  # the camera centre moves by -distance along its +z
+    return Camera(int(width), int(height), fx, fy, cx, cy, world_to_cv[:3, :3], t, "viewport", orthographic=ortho)
