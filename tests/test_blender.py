@@ -193,6 +193,12 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert (sidebar[..., :3].max(axis=2) > 200).mean() > 0.01  # the panel's text is drawn
     assert saturated_fraction(shot[:, :x]) > 0.02  # the splats, drawn by the renderer in the view
 
+    # Numpad 1 (orthographic Front view): the renderer draws it too (it once refused, leaving it blank)
+    assert results["ortho_is_perspective"] is False
+    ortho = read_png(results["ortho_screenshot"])
+    x, y, w, h = results["view_region"]
+    assert saturated_fraction(ortho[800 - (y + h):800 - y, x:x + w]) > 0.02
+
     assert results["deform_moved"] > 0.1 and results["undo_max_difference"] == 0.0
     assert results["refine_invoke"] == ["RUNNING_MODAL"]  # the worker runs while the window stays live
     assert results["state_before_escape"] == "running" and results["state_after_escape"] == "cancelled"

@@ -25,8 +25,9 @@ def make_camera(location=(0.3, -4.0, 1.2), target=(0.0, 0.0, 0.0)):
     return cam
 
 
+@pytest.mark.parametrize("kind", ["PERSP", "ORTHO"])
 @pytest.mark.parametrize("fit,resolution,aspect,shift", CAMERAS)
-def test_camera_projects_like_blender(fresh, fit, resolution, aspect, shift):
+def test_camera_projects_like_blender(fresh, fit, resolution, aspect, shift, kind):
     from arap_gs.blender.adapter import render_view
     from arap_gs.bridge import camera as bc
 
@@ -35,12 +36,15 @@ def test_camera_projects_like_blender(fresh, fit, resolution, aspect, shift):
     scene.render.resolution_percentage = 50
     scene.render.pixel_aspect_x, scene.render.pixel_aspect_y = aspect
     cam = make_camera()
+    cam.data.type = kind
     cam.data.sensor_fit = fit
     cam.data.lens = 35.0
+    cam.data.ortho_scale = 3.5
     cam.data.sensor_height = 20.0
     cam.data.shift_x, cam.data.shift_y = shift
     bpy.context.view_layer.update()
     camera = bc.opencv_camera(render_view.blender_camera(scene, cam))
+    assert camera.orthographic == (kind == "ORTHO")
     w, h = camera.width, camera.height
     assert (w, h) == (resolution[0] // 2, resolution[1] // 2)
 
@@ -54,12 +58,12 @@ def test_camera_projects_like_blender(fresh, fit, resolution, aspect, shift):
         assert v == pytest.approx((1.0 - ndc.y) * h, abs=1e-3)
 
 
-def test_orthographic_camera_is_refused(fresh):
+def test_panoramic_camera_is_refused(fresh):
     from arap_gs.blender.adapter import render_view
 
     cam = make_camera()
-    cam.data.type = "ORTHO"
-    with pytest.raises(ValueError, match="perspective cameras only"):
+    cam.data.type = "PANO"
+    with pytest.raises(ValueError, match="perspective and orthographic cameras only"):
         render_view.blender_camera(bpy.context.scene, cam)
 
 
@@ -97,12 +101,14 @@ def setup_render(data, tmp_path, background=(0.2, 0.4, 0.1)):
     return obj, cam, scene
 
 
-def test_f12_renders_the_splat_over_the_world_colour(fresh, data, tmp_path, addon):
+@pytest.mark.parametrize("kind", ["PERSP", "ORTHO"])
+def test_f12_renders_the_splat_over_the_world_colour(fresh, data, tmp_path, addon, kind):
     from arap_gs.blender.adapter import render_view
     from arap_gs.bridge import camera as bc
     from arap_gs.bridge import display as disp
 
     obj, cam, scene = setup_render(data, tmp_path)
+    cam.data.type, cam.data.ortho_scale = kind, 4.0  # orthographic: the whole splat in the frame
     assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
     png = read_png(tmp_path / "f12.png")
     assert png.shape == (120, 160, 4)

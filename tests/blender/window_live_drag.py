@@ -11,8 +11,8 @@ on the neck and a drag handle on the head, Live on. For each mode (Solid with Po
 Solid with Quality, Material Preview with Quality, Rendered) a timer moves the drag
 handle on every pass of Blender's main loop, as the mouse moves it during a grab, for
 ``--seconds``; then the handle rests until the release has been solved and written.
-Recorded per mode: the main loop's pass time while dragging (the redraw dominates it),
-live steps per second, release solves started while the handle was still moving,
+Recorded per mode: the main loop's pass time while dragging, the live step's share of
+it (solve and writing positions), live steps per second, release solves started while the handle was still moving,
 whether the release was written after it stopped, and a screenshot taken mid-drag
 (with the Live indicator). Writes DIR/results.json.
 """
@@ -76,7 +76,7 @@ class Drag:
 
     def __init__(self, shading, quality):
         self.shading, self.quality = shading, quality
-        self.passes, self.jobs, self.live_steps = [], set(), 0
+        self.passes, self.jobs, self.live_steps, self.step_s = [], set(), 0, []
         self.start = None
         self.record = {"shading": shading, "display": "quality" if quality else "points"}
 
@@ -95,11 +95,13 @@ class Drag:
         bpy.app.timers.register(self._move, first_interval=0.0)
 
     def _counting_tick(self, now=None):
+        t0 = time.perf_counter()
         done = self._tick(now)
         from arap_gs.blender import live
 
         if done.get("Figure") == "live":
             self.live_steps += 1
+            self.step_s.append(time.perf_counter() - t0)
         job = live._pending.get("Figure", {}).get("job")
         if job is not None and self.moving():
             self.jobs.add(id(job))
@@ -134,6 +136,7 @@ class Drag:
         gaps = np.diff(self.passes)
         self.record.update(
             pass_s=float(statistics.median(gaps)) if len(gaps) else None, live_steps=self.live_steps,
+            live_step_s=float(statistics.median(self.step_s)) if self.step_s else None,
             live_steps_per_s=self.live_steps / (self.passes[-1] - self.start), releases_started_while_moving=len(self.jobs),
             released_after_s=waited, release_written=status == "full")
         RESULTS["modes"].append(self.record)

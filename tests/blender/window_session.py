@@ -63,6 +63,26 @@ def screenshot():
     RESULTS["sidebar_region"] = [regions["UI"].x, regions["UI"].y, regions["UI"].width, regions["UI"].height]
 
 
+def front_orthographic_view():
+    """Numpad 1: the Front view, orthographic (auto perspective), in Rendered shading."""
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        bpy.ops.view3d.view_axis(type="FRONT")
+
+
+def ortho_screenshot():
+    path = os.path.join(OUT, "ortho_front.png")
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area):
+        bpy.ops.screen.screenshot(filepath=path)
+    RESULTS["ortho_screenshot"] = path
+    RESULTS["ortho_is_perspective"] = bool(area.spaces.active.region_3d.is_perspective)
+    RESULTS["view_region"] = [regions["WINDOW"].x, regions["WINDOW"].y, regions["WINDOW"].width,
+                              regions["WINDOW"].height]
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        bpy.ops.view3d.view_persportho()  # back to perspective for the steps that follow
+
+
 def deform_and_undo():
     window, area, regions = view3d()
     rest = positions("Figure")
@@ -150,7 +170,8 @@ def finish_f12():
     return True
 
 
-STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, screenshot), (0.5, deform_and_undo),
+STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, screenshot), (0.5, front_orthographic_view),
+         (4.0, ortho_screenshot), (0.5, deform_and_undo),
          (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
          (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]
 

@@ -16,9 +16,9 @@ def blender_camera(scene, camera_object):
     if camera_object is None or camera_object.type != "CAMERA":
         raise ValueError(f"scene {scene.name!r} has no camera: add one and make it the scene camera")
     data = camera_object.data
-    if data.type != "PERSP":
+    if data.type not in ("PERSP", "ORTHO"):
         raise ValueError(f"camera {camera_object.name!r} is {data.type.lower()}: the splat renderer supports "
-                         "perspective cameras only")
+                         "perspective and orthographic cameras only")
     render = scene.render
     scale = render.resolution_percentage / 100.0
     return bc.BlenderCamera(
@@ -26,7 +26,8 @@ def blender_camera(scene, camera_object):
         sensor_width=data.sensor_width, sensor_height=data.sensor_height, sensor_fit=data.sensor_fit,
         shift_x=data.shift_x, shift_y=data.shift_y,
         width=max(1, int(render.resolution_x * scale)), height=max(1, int(render.resolution_y * scale)),
-        pixel_aspect_x=render.pixel_aspect_x, pixel_aspect_y=render.pixel_aspect_y)
+        pixel_aspect_x=render.pixel_aspect_x, pixel_aspect_y=render.pixel_aspect_y,
+        type=data.type, ortho_scale=data.ortho_scale)
 
 
 def world_scene(obj, matrix_world=None, depsgraph=None):
