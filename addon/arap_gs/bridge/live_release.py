@@ -15,7 +15,7 @@ from collections import deque
 from statistics import median
 
 RELEASE_CYCLES = 2.5   # quiet cycles that make a release
-MAX_CYCLE = 2.0        # s: a longer gap is a pause, not a drag's rhythm
+MAX_CYCLE = 3.0        # s: a longer gap is a pause, not a drag's rhythm
 HISTORY = 5            # recent gaps the rhythm is taken from
 
 
