@@ -63,11 +63,12 @@ def test_a_written_release_forgets_the_drag_rhythm():
     clock = ReleaseClock()
     last = drag(clock, 10.0, 0.4, 5)
     clock.forget_drag()
-    clock.moved(last + 3.0)
+    start = last + MAX_CYCLE + 2.0  # the next drag, after a pause
+    clock.moved(start)
     assert clock.cycle() == pytest.approx(0.4)  # from the ticks now
     for i in range(4):
-        clock.ticked(last + 3.0 + 0.02 * (i + 1))
-    assert clock.released(last + 3.0 + SETTLE, SETTLE)
+        clock.ticked(start + 0.02 * (i + 1))
+    assert clock.released(start + SETTLE, SETTLE)
 
 
 def width_of(text):
