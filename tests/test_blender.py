@@ -198,6 +198,11 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     ortho = read_png(results["ortho_screenshot"])
     x, y, w, h = results["view_region"]
     assert saturated_fraction(ortho[800 - (y + h):800 - y, x:x + w]) > 0.02
+    # No visible splat: the view says so in the notice colour (view_notices.PROBLEM_COLOUR), top left
+    empty = read_png(results["nothing_screenshot"])[800 - (y + h):800 - y, x:x + w]
+    notice = empty[:160, :520, :3].astype(int)
+    reddish = (notice[..., 0] > 200) & (notice[..., 0] - notice[..., 1] > 70) & (notice[..., 0] - notice[..., 2] > 70)
+    assert reddish.sum() > 200
 
     assert results["deform_moved"] > 0.1 and results["undo_max_difference"] == 0.0
     assert results["refine_invoke"] == ["RUNNING_MODAL"]  # the worker runs while the window stays live

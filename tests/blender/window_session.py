@@ -83,6 +83,22 @@ def ortho_screenshot():
         bpy.ops.view3d.view_persportho()  # back to perspective for the steps that follow
 
 
+def hide_splats():
+    for name in ("Figure", "Bar"):
+        bpy.data.objects[name].hide_set(True)
+
+
+def nothing_to_draw_screenshot():
+    """Rendered shading with no visible splat: the view says why it is empty."""
+    path = os.path.join(OUT, "nothing_to_draw.png")
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area):
+        bpy.ops.screen.screenshot(filepath=path)
+    RESULTS["nothing_screenshot"] = path
+    for name in ("Figure", "Bar"):
+        bpy.data.objects[name].hide_set(False)
+
+
 def deform_and_undo():
     window, area, regions = view3d()
     rest = positions("Figure")
@@ -171,7 +187,7 @@ def finish_f12():
 
 
 STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, screenshot), (0.5, front_orthographic_view),
-         (4.0, ortho_screenshot), (0.5, deform_and_undo),
+         (4.0, ortho_screenshot), (0.5, hide_splats), (2.0, nothing_to_draw_screenshot), (2.0, deform_and_undo),
          (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
          (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]
 

@@ -36,8 +36,13 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
     # --- viewport (Rendered shading) ---
 
     def view_update(self, context, depsgraph):
-        if getattr(self, "_splats", None) is None or any(
-                u.is_updated_geometry or u.is_updated_transform for u in depsgraph.updates):
+        # Gathered again when a splat's data or placement changed, or when the set of visible
+        # splats did (hiding one sends no geometry update).
+        visible = [obj.name for obj, _ in render_view.visible_splats(depsgraph)]
+        if (getattr(self, "_splats", None) is None and getattr(self, "_error", None) is None
+                or visible != getattr(self, "_visible", None)
+                or any(u.is_updated_geometry or u.is_updated_transform for u in depsgraph.updates)):
+            self._visible = visible
             try:
                 self._splats = render_view.scene_for_render(depsgraph)
                 self._error = None

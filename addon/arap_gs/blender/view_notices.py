@@ -24,18 +24,23 @@ def _font_size(points):
     return scale
 
 
+TOOLBAR_PX = 56  # the toolbar overlapping the view's left edge, at a UI scale of 1
+VIEW_TEXT_PX = 84  # the view's own text (view name, collection, grid scale) at its top left
+
+
 def draw_lines(lines, colour, from_top, region):
-    """Draws ``lines`` at the region's left edge, from its top or from its bottom."""
+    """Draws ``lines`` at the region's left, below the view's own text and right of the toolbar
+    (``from_top``), or along its bottom edge."""
     scale = _font_size(12)
     blf.color(0, *colour)
     blf.enable(0, blf.SHADOW)
     blf.shadow(0, 3, 0.0, 0.0, 0.0, 0.8)
     for i, line in enumerate(lines):
         if from_top:
-            y = region.height - scale * (MARGIN_PX + 60 + LINE_PX * (i + 1))  # below the view's own text
+            x, y = scale * TOOLBAR_PX, region.height - scale * (VIEW_TEXT_PX + LINE_PX * (i + 1))
         else:
-            y = scale * (MARGIN_PX + LINE_PX * (len(lines) - 1 - i))
-        blf.position(0, scale * MARGIN_PX, y, 0)
+            x, y = scale * MARGIN_PX, scale * (MARGIN_PX + LINE_PX * (len(lines) - 1 - i))
+        blf.position(0, x, y, 0)
         blf.draw(0, line)
     blf.disable(0, blf.SHADOW)
 

@@ -36,8 +36,8 @@ def render_view_image(context, depsgraph, splats, scale):
 
 def draw_problem(engine, context, depsgraph, message):
     """The world colour and, over it, why the view shows no splats (never a blank view without a word)."""
-    background = render_view.world_background(depsgraph.scene)
-    gpu.state.active_framebuffer_get().clear(color=(*disp.linear_to_srgb(background).tolist(), 1.0))
+    background = render_view.world_background(depsgraph.scene)  # the view's buffer is scene-linear
+    gpu.state.active_framebuffer_get().clear(color=(*[float(c) for c in background], 1.0))
     view_notices.draw_problem(message, context.region)
 
 
