@@ -2,13 +2,14 @@
 
     make_addon_zip.py PACKAGE DIST [--abis cp311,cp313]
 
-Includes every source file of the package and the compiled modules of the
-requested Python ABIs (default both: cp311 for Blender 3.4 - 5.0, cp313 for
-5.1+), never caches. Refuses a zip that lacks a requested ABI's ``_core``; a
-zip for one ABI only is made by naming it (``--abis cp311``), and the output
-says so. Checks that the manifest's version equals ``__version__`` and that
-every ``_core`` needs no system library but glibc and files bundled in the zip
-(libgomp.so.1), and writes the zip through a temporary name.
+Includes every source file of the package (the .pyi stubs of the compiled
+modules among them) and the compiled modules of the requested Python ABIs
+(default both: cp311 for Blender 3.4 - 5.0, cp313 for 5.1+), never caches.
+Refuses a zip that lacks a requested ABI's ``_core``; a zip for one ABI only
+is made by naming it (``--abis cp311``), and the output says so. Checks that
+the manifest's version equals ``__version__`` and that every ``_core`` needs
+no system library but glibc and files bundled in the zip (libgomp.so.1), and
+writes the zip through a temporary name.
 """
 
 import argparse

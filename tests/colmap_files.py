@@ -8,24 +8,8 @@ checked against files this module made.
 import pathlib
 import struct
 
-import numpy as np
-from scipy.spatial.transform import Rotation
-
 MODEL_IDS = {"SIMPLE_PINHOLE": (0, 3), "PINHOLE": (1, 4), "SIMPLE_RADIAL": (2, 4), "RADIAL": (3, 5),
              "OPENCV": (4, 8), "OPENCV_FISHEYE": (5, 8), "FULL_OPENCV": (6, 12), "FOV": (7, 5)}
-
-
-def qvec_to_rotmat(q):
-    """Rotation matrix of a COLMAP quaternion (w, x, y, z), by scipy."""
-    w, x, y, z = q
-    return Rotation.from_quat([x, y, z, w]).as_matrix()
-
-
-def rotmat_to_qvec(R):
-    """COLMAP quaternion (w, x, y, z), w >= 0, of a rotation matrix, by scipy."""
-    x, y, z, w = Rotation.from_matrix(np.asarray(R, dtype=np.float64)).as_quat()
-    q = np.array([w, x, y, z])
-    return q if q[0] >= 0 else -q
 
 
 def read_text_model(folder):

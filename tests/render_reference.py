@@ -41,11 +41,6 @@ class RefCamera:
     t: np.ndarray  # (3,)
     orthographic: bool = False
 
-    @classmethod
-    def from_camera(cls, cam):
-        return cls(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, np.array(cam.R_wc), np.array(cam.t_wc),
-                   bool(cam.orthographic))
-
     def to_camera(self, arap_gs):
         return arap_gs.Camera(self.width, self.height, self.fx, self.fy, self.cx, self.cy, self.R, self.t,
                               orthographic=self.orthographic)

@@ -29,7 +29,8 @@ def test_zip_holds_package_engine_and_both_manifests(tmp_path):
     assert "arap_gs/libgomp.so.1" in names
     for built in (ROOT / "addon" / "arap_gs").glob("_*.cpython-*.so"):  # _image and _refine, when built
         assert f"arap_gs/{built.name}" in names
-    for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py"):
+    for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py",
+                     "arap_gs/_core.pyi", "arap_gs/_image.pyi", "arap_gs/_refine.pyi"):
         assert required in names
     manifest = zipfile.ZipFile(path).read("arap_gs/blender_manifest.toml").decode()
     assert f'version = "{arap_gs.__version__}"' in manifest

@@ -169,20 +169,30 @@ def test_a_normal_second_start_keeps_the_addon_enabled_with_its_preferences(tmp_
     assert found["operators"] and found["panel"]
 
 
-@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
-def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
-    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
+needs_xvfb = pytest.mark.skipif(shutil.which("xvfb-run") is None,
+                                reason="xvfb-run is not installed (apt-get install xvfb)")
+
+
+def window_results(tmp_path, addon_zip, script, out, *args, timeout):
+    """Runs ``script`` (tests/blender/) in a real Blender window under Xvfb on the sample, with the
+    add-on installed from the zip, writing into ``out``; returns its results.json."""
     blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
-    out = tmp_path / "window"
     command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
-               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / "window_session.py"),
-               "--", "--out", str(out)]
-    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=240,
+               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / script),
+               "--", "--out", str(out), *map(str, args)]
+    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=timeout,
                           cwd=str(tmp_path))
     results_file = out / "results.json"
     assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
     results = json.loads(results_file.read_text())
     assert "error" not in results, results["error"]
+    return results
+
+
+@needs_xvfb
+def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
+    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
+    results = window_results(tmp_path, addon_zip, "window_session.py", tmp_path / "window", timeout=240)
     assert results["steps"][-1] == "finish_f12"
 
     shot = read_png(results["screenshot"])
@@ -213,24 +223,15 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert saturated_fraction(read_png(results["f12"])) > 0.05
 
 
-@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed (apt-get install xvfb)")
+@needs_xvfb
 def test_live_drag_stays_live_in_every_shading_mode(tmp_path, addon_zip):
     """A handle dragged in a real window, in Solid (Points and Quality), Material Preview and
     Rendered shading: however long a redraw takes, the moves get live steps, a release solve
     starts at most once while the handle moves (the first move, before the drag has a rhythm),
     and the release is solved and written once it stops. (Figures: bench/blender_live_window.py.)"""
-    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
-    out = tmp_path / "drag"
     passes = 10
-    command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
-               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / "window_live_drag.py"),
-               "--", "--out", str(out), "--count", "30000", "--seconds", "1", "--passes", str(passes)]
-    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=400,
-                          cwd=str(tmp_path))
-    results_file = out / "results.json"
-    assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
-    results = json.loads(results_file.read_text())
-    assert "error" not in results, results["error"]
+    results = window_results(tmp_path, addon_zip, "window_live_drag.py", tmp_path / "drag", "--count", 30000,
+                             "--seconds", 1, "--passes", passes, timeout=400)
     modes = {(m["shading"], m["display"]): m for m in results["modes"]}
     assert sorted(modes) == [("MATERIAL", "quality"), ("RENDERED", "quality"), ("SOLID", "points"),
                              ("SOLID", "quality")]

@@ -188,12 +188,12 @@ def test_resize_camera_scales_pixels():
 
 @pytest.mark.parametrize("kwargs,message", [
     ({"radius": 0}, r"orbit: radius must be positive"),
-    ({"count": 0}, r"count: expected a positive whole number, got 0"),
+    ({"count": 0}, r"count: expected a positive integer, got 0"),
     ({"fov_x_deg": 180}, r"orbit: fov_x_deg must be in \(0, 180\)"),
     ({"up": (0, 0, 0)}, r"orbit: up must be a finite non-zero vector"),
     ({"elevations_deg": (95,)}, r"orbit: elevations must be in \[-90, 90\] degrees"),
-    ({"center": (0, 0)}, r"center: expected 3 numbers, got shape \(2,\)"),
-    ({"width": 12.5}, r"width: expected a positive whole number, got 12.5"),
+    ({"center": (0, 0)}, r"center: expected 3 finite numbers, got shape \(2,\)"),
+    ({"width": 12.5}, r"width: expected a positive integer, got 12.5"),
 ])
 def test_orbit_arguments_are_validated(kwargs, message):
     args = dict(center=(0, 0, 0), radius=1.0)

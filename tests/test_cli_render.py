@@ -66,10 +66,10 @@ def test_render_orbit_writes_numbered_views(tmp, capsys):
 
 @pytest.mark.parametrize("args, message", [
     (["--camera", "CAMS", "--index", "97"], "--index: "),
-    (["--orbit", "0"], "--orbit: expected a positive number of views"),
+    (["--orbit", "0"], "--orbit: expected a positive integer, got 0"),
     (["--orbit", "2", "--index", "1"], "--index selects a dataset camera"),
-    (["--orbit", "2", "--background", "1,2"], "--background: expected 3 comma-separated numbers"),
-    (["--orbit", "2", "--width", "-4"], "--width: expected a positive number of pixels"),
+    (["--orbit", "2", "--background", "1,2"], "--background: expected 3 comma-separated numbers, got '1,2'"),
+    (["--orbit", "2", "--width", "-4"], "--width: expected a positive integer, got -4"),
 ])
 def test_render_bad_arguments_name_the_problem(tmp, capsys, args, message):
     arap_gs.save_ply(blob_scene([0, 0, 0], count=10), tmp / "blob.ply")

@@ -13,12 +13,6 @@ from conftest import ROOT, data_file
 from helpers import bar_scene, covariances, quat_to_matrix, random_rotation, random_scene, rigid_transform
 
 
-def axis_angle_quaternion(axis, degrees):
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    h = np.radians(degrees) / 2
-    return [np.cos(h), *(np.sin(h) * axis)]
-
-
 def matrix_to_quaternion(R):
     w = np.sqrt(max(0.0, 1 + R[0, 0] + R[1, 1] + R[2, 2])) / 2
     x = np.copysign(np.sqrt(max(0.0, 1 + R[0, 0] - R[1, 1] - R[2, 2])) / 2, R[2, 1] - R[1, 2])

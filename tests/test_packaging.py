@@ -1,6 +1,7 @@
 """`pip install --no-build-isolation .` builds and installs a working package."""
 
 import os
+import pathlib
 import shutil
 import subprocess
 import sys
@@ -31,6 +32,9 @@ def test_pip_install_builds_a_working_package(tmp_path):
     out = subprocess.run([str(venv / "bin" / "python"), "-c", code], check=True, env=env, cwd=tmp_path,
                          capture_output=True, text=True).stdout
     assert str(venv) in out and out.strip().endswith(" 100")
+    installed = pathlib.Path(out.split()[0]).parent
+    for stub in ("_core.pyi", "_image.pyi", "_refine.pyi"):  # shipped even when the module is not built
+        assert (installed / stub).is_file(), stub
     cli = subprocess.run([str(venv / "bin" / "arap-gs"), "--help"], check=True, env=env, capture_output=True,
                          text=True).stdout
     assert "deform" in cli

@@ -1,17 +1,15 @@
-"""Refinement through orthographic cameras: the parts keep the camera orthographic (the reduced-
-resolution camera, the rasterizer's autograd function), and a short run on the stretched cylinder of
+"""Refinement through orthographic cameras: a short run on the stretched cylinder of
 tests/refine_scenes.py improves the masked PSNR, changes only the moved rows, and takes the scene extent
-from the moved Gaussians, since an orthographic camera's position along its axis says nothing."""
+from the moved Gaussians, since an orthographic camera's position along its axis says nothing. (The
+parts, the reduced-resolution camera and the rasterizer's autograd function, are checked for both
+camera kinds in tests/test_refine_parts.py.)"""
 
 import numpy as np
 import pytest
 
 import arap_gs
-from arap_gs.native import refine_core
 from refine_scenes import object_on_ground, orbit, stretched
-from test_refine_parts import BACKGROUND, _tiny_scene
 
-R = refine_core()
 ATTRIBUTES = ("means", "log_scales", "rotations", "opacity", "f_dc", "f_rest")
 BACK = 3.0  # world units each orbit camera is moved back: the whole 3 x 3 ground lies in front
 
@@ -35,29 +33,6 @@ def edit():
     original = object_on_ground()
     deformed = stretched(original)
     return original, deformed, orthographic_views(deformed, original)
-
-
-def test_the_reduced_resolution_camera_stays_orthographic():
-    cam = arap_gs.Camera(101, 64, 30.0, 31.0, 50.2, 31.7, np.eye(3), [0.1, 0.0, 5.0], orthographic=True)
-    low = R.downscaled_camera(cam, 2)
-    assert low.orthographic and (low.width, low.height) == (51, 32)
-    p = np.array([[0.1, 0.2, 0.3], [-0.4, 0.1, 0.9]])
-    np.testing.assert_allclose(2 * low.project(p)[:, :2], cam.project(p)[:, :2], rtol=1e-12)
-
-
-def test_refinement_gradients_are_the_chain_rule_through_the_orthographic_renderer():
-    scene = _tiny_scene()
-    cam = arap_gs.Camera(40, 36, 40.0, 40.0, 20.0, 18.0, np.eye(3), [0.05, -0.1, 3.0], orthographic=True)
-    rows, rect = [1, 4, 5, 9], (0, 16, 32, 36)
-    target = np.random.default_rng(9).random((20, 32, 3)).astype(np.float32)
-    loss, grads = R.refinement_loss_gradients(scene, rows, cam, target, rect, 0.2, BACKGROUND)
-    render = arap_gs.render(scene, cam, background=BACKGROUND, rect=rect)["rgb"]
-    expected_loss, v_rgb = R.photometric_loss(render, target, 0.2)
-    assert loss == pytest.approx(expected_loss, rel=1e-6)
-    full = arap_gs.render_backward(scene, cam, v_rgb, background=BACKGROUND, rect=rect)
-    for name, g in grads.items():
-        np.testing.assert_allclose(g, full[name][rows], rtol=1e-4, atol=1e-8, err_msg=name)
-    assert np.abs(grads["means"]).max() > 0 and np.abs(grads["f_dc"]).max() > 0
 
 
 def test_orthographic_views_see_the_edit(edit):

@@ -1,6 +1,8 @@
 """The refinement's building blocks, each against an independent reference: masks (scipy),
 the mask-guided merge, view cycles, the 3DGS loss (the metrics module's SSIM and its gradient),
-and the gradients through the rasterizer autograd function (finite differences)."""
+and the gradients through the rasterizer autograd function (finite differences). The reduced-
+resolution camera and the autograd function's chain rule are checked for a pinhole and for an
+orthographic camera; tests/test_refine_ortho.py has what only orthographic cameras do."""
 
 import numpy as np
 import pytest
@@ -85,9 +87,17 @@ def test_view_cycle_visits_every_view_equally_often():
     assert R.view_cycle(views, 42, 1, 10) != R.view_cycle(views, 43, 1, 10)
 
 
-def test_downscaled_camera_maps_pixel_blocks():
-    cam = arap_gs.look_at([2.0, -1.5, 1.2], [0, 0, 0.4], up=(0, 0, 1), width=101, height=64)
+KINDS = ["pinhole", "orthographic"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_downscaled_camera_maps_pixel_blocks(kind):
+    if kind == "pinhole":
+        cam = arap_gs.look_at([2.0, -1.5, 1.2], [0, 0, 0.4], up=(0, 0, 1), width=101, height=64)
+    else:
+        cam = arap_gs.Camera(101, 64, 30.0, 31.0, 50.2, 31.7, np.eye(3), [0.1, 0.0, 5.0], orthographic=True)
     low = R.downscaled_camera(cam, 2)
+    assert low.orthographic == (kind == "orthographic")  # the reduced-resolution camera keeps its kind
     assert (low.width, low.height) == (51, 32)
     p = np.array([[0.1, 0.2, 0.3], [-0.4, 0.1, 0.9]])
     np.testing.assert_allclose(2 * low.project(p)[:, :2], cam.project(p)[:, :2], rtol=1e-12)
@@ -128,9 +138,12 @@ def _tiny_scene():
         f_rest=rng.normal(0, 0.3, (n, 9)).astype(np.float32))
 
 
-def _step_inputs():
+def _step_inputs(kind="pinhole"):
     scene = _tiny_scene()
-    cam = arap_gs.look_at([0.3, -0.2, 2.5], [0, 0, 0], up=(0, 1, 0), width=40, height=36, fov_x_deg=40)
+    if kind == "pinhole":
+        cam = arap_gs.look_at([0.3, -0.2, 2.5], [0, 0, 0], up=(0, 1, 0), width=40, height=36, fov_x_deg=40)
+    else:
+        cam = arap_gs.Camera(40, 36, 40.0, 40.0, 20.0, 18.0, np.eye(3), [0.05, -0.1, 3.0], orthographic=True)
     rows = [1, 4, 5, 9]
     rect = (0, 16, 32, 36)
     target = np.random.default_rng(9).random((20, 32, 3)).astype(np.float32)
@@ -140,10 +153,11 @@ def _step_inputs():
 BACKGROUND = (0.1, 0.2, 0.3)
 
 
-def test_refinement_gradients_are_the_chain_rule_through_the_renderer():
+@pytest.mark.parametrize("kind", KINDS)
+def test_refinement_gradients_are_the_chain_rule_through_the_renderer(kind):
     """Rows optimised, the others fixed, over a rect: the autograd function must route
     dL/d(render) through the rasterizer's backward to exactly the optimised rows."""
-    scene, cam, rows, rect, target = _step_inputs()
+    scene, cam, rows, rect, target = _step_inputs(kind)
     loss, grads = R.refinement_loss_gradients(scene, rows, cam, target, rect, 0.2, BACKGROUND)
     assert grads["means"].shape == (4, 3) and grads["f_rest"].shape == (4, 9) and grads["opacity"].shape == (4,)
     render = arap_gs.render(scene, cam, background=BACKGROUND, rect=rect)["rgb"]

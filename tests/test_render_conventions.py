@@ -1,5 +1,10 @@
 """Conventions and invariants of the renderer: pixel centres, empty scenes, rigid motions, rects,
-subsets, determinism, workspace reuse, the GIL, and every validator's error."""
+subsets, determinism, workspace reuse, the GIL, and every validator's error.
+
+The pixel-centre rule, the colour and depth of one Gaussian, rect = crop and the camera's scale
+checks run through a pinhole and through an orthographic camera (the projections u = fx x/z + cx and
+u = fx x + cx are written here); what only an orthographic camera does is in
+tests/test_render_ortho_conventions.py."""
 
 import importlib
 import threading
@@ -26,35 +31,51 @@ def rotation(axis, degrees):
     return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
 
 
-def posed_camera(width=33, height=25):
+KINDS = ["pinhole", "orthographic"]
+# Focal lengths in pixels (pinhole), or pixels per world unit (orthographic); principal point off centre.
+SCALES = {"pinhole": (40.0, 42.0), "orthographic": (8.0, 8.4)}
+CX, CY = 14.3, 11.6
+
+
+def posed_camera(width=33, height=25, kind="pinhole", fx=None, fy=None):
     R = rotation((0.3, 1.0, -0.2), 35.0)
     centre = np.array([0.5, -1.0, 2.0])
-    return arap_gs.Camera(width, height, 40.0, 42.0, 14.3, 11.6, R, -R @ centre)
+    fx = SCALES[kind][0] if fx is None else fx
+    fy = SCALES[kind][1] if fy is None else fy
+    return arap_gs.Camera(width, height, fx, fy, CX, CY, R, -R @ centre, orthographic=kind == "orthographic")
 
 
 def point_at_pixel(cam, u, v, z):
-    """The world point that the pinhole formula u = fx x/z + cx, v = fy y/z + cy sends to (u, v)."""
-    p_cam = np.array([(u - cam.cx) * z / cam.fx, (v - cam.cy) * z / cam.fy, z])
+    """The world point at camera depth z that the camera's formula sends to (u, v): u = fx x/z + cx,
+    v = fy y/z + cy for a pinhole, u = fx x + cx, v = fy y + cy for an orthographic camera."""
+    scale = 1.0 if cam.orthographic else z
+    p_cam = np.array([(u - cam.cx) * scale / cam.fx, (v - cam.cy) * scale / cam.fy, z])
     return np.asarray(cam.R_wc).T @ (p_cam - np.asarray(cam.t_wc))
 
 
-def test_isotropic_gaussian_lands_on_the_pinhole_pixel():
-    cam = posed_camera()
+def brightest(image):
+    return np.unravel_index(image.argmax(), image.shape)
+
+
+@pytest.mark.parametrize("kind, z, sigma", [("pinhole", 5.0, 0.02), ("orthographic", 0.5, 0.1),
+                                            ("orthographic", 5.0, 0.1), ("orthographic", 12.0, 0.1)])
+def test_isotropic_gaussian_lands_on_its_pixel(kind, z, sigma):
+    cam = posed_camera(kind=kind)
     i, j = 20, 7
-    point = point_at_pixel(cam, i + 0.5, j + 0.5, 5.0)
-    np.testing.assert_allclose(cam.project(point[None])[0, :2], (i + 0.5, j + 0.5), atol=1e-9)
-    alpha = arap_gs.render(single_gaussian(point), cam)["alpha"]
-    assert np.unravel_index(alpha.argmax(), alpha.shape) == (j, i)
+    point = point_at_pixel(cam, i + 0.5, j + 0.5, z)
+    np.testing.assert_allclose(cam.project(point[None])[0], (i + 0.5, j + 0.5, z), atol=1e-9)
+    alpha = arap_gs.render(single_gaussian(point, sigma=sigma), cam)["alpha"]
+    assert brightest(alpha) == (j, i)
     np.testing.assert_allclose(alpha[j, i - 1], alpha[j, i + 1], rtol=1e-5)
     np.testing.assert_allclose(alpha[j - 1, i], alpha[j + 1, i], rtol=1e-5)
     # a quarter pixel to the right: same pixel, brighter right neighbour
-    alpha = arap_gs.render(single_gaussian(point_at_pixel(cam, i + 0.75, j + 0.5, 5.0)), cam)["alpha"]
-    assert np.unravel_index(alpha.argmax(), alpha.shape) == (j, i)
-    assert alpha[j, i + 1] > alpha[j, i - 1]
+    alpha = arap_gs.render(single_gaussian(point_at_pixel(cam, i + 0.75, j + 0.5, z), sigma=sigma), cam)["alpha"]
+    assert brightest(alpha) == (j, i) and alpha[j, i + 1] > alpha[j, i - 1]
 
 
-def test_single_gaussian_colour_and_depth():
-    cam = posed_camera()
+@pytest.mark.parametrize("kind", KINDS)
+def test_single_gaussian_colour_and_depth(kind):
+    cam = posed_camera(kind=kind)
     point = point_at_pixel(cam, 10.5, 12.5, 3.0)
     out = arap_gs.render(single_gaussian(point, colour=(0.9, 0.4, 0.1)), cam, background=(0, 0, 1), depth=True)
     a = out["alpha"][12, 10]
@@ -176,11 +197,32 @@ def real_like_scene(n=3000, seed=5, degree=2):
 CAM = ref.look_at((0.1, 0.0, 0.0), (0, 0, 4), (0, -1, 0), 71, 53, 55)
 
 
-@pytest.mark.parametrize("rect", [(0, 0, 71, 53), (16, 16, 32, 32), (5, 3, 60, 41), (70, 52, 71, 53), (0, 17, 71, 18)])
-def test_rect_render_equals_the_crop_of_the_full_render(rect):
-    scene, cam = real_like_scene(), CAM.to_camera(arap_gs)
-    full = arap_gs.render(scene, cam, background=(0.1, 0.2, 0.3), depth=True)
-    part = arap_gs.render(scene, cam, background=(0.1, 0.2, 0.3), depth=True, rect=rect)
+def random_scene_camera(rng, orthographic=True):
+    """300 strongly view-dependent Gaussians (SH degree 3) and an orthographic 48x40 RefCamera
+    (made a pinhole, same pose and fx, with ``orthographic=False``)."""
+    d = ref.rounded(ref.random_scene(rng, 300, 3))
+    d["f_rest"] *= 3  # view-dependent, so a change of SH direction would show
+    cam = ref.ortho_look_at((0.4, -0.3, 0.0), (0, 0, 4), (0, -1, 0), 48, 40, 14.0)
+    cam.orthographic = orthographic
+    return ref.to_scene(arap_gs, d), cam
+
+
+def rect_case(kind):
+    """(scene, camera, background) of the rect tests."""
+    if kind == "pinhole":
+        return real_like_scene(), CAM.to_camera(arap_gs), (0.1, 0.2, 0.3)
+    scene, cam = random_scene_camera(np.random.default_rng(31))
+    return scene, cam.to_camera(arap_gs), (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("kind, rect", [
+    *[("pinhole", r) for r in [(0, 0, 71, 53), (16, 16, 32, 32), (5, 3, 60, 41), (70, 52, 71, 53), (0, 17, 71, 18)]],
+    *[("orthographic", r) for r in [(16, 16, 32, 32), (5, 3, 45, 39)]],
+])
+def test_rect_render_equals_the_crop_of_the_full_render(kind, rect):
+    scene, cam, background = rect_case(kind)
+    full = arap_gs.render(scene, cam, background=background, depth=True)
+    part = arap_gs.render(scene, cam, background=background, depth=True, rect=rect)
     x0, y0, x1, y1 = rect
     for key in ("rgb", "alpha", "depth"):
         np.testing.assert_array_equal(part[key], full[key][y0:y1, x0:x1])
@@ -415,3 +457,12 @@ def test_native_validators_name_the_argument():
                          ({"subset": np.array([7])}, "index"), ({"subset": np.zeros((1, 1), np.int64)}, "subset")]:
         with pytest.raises(ValueError, match=name):
             native.forward(SCENE, GOOD, **kwargs)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("attr, value", [("fx", -1.0), ("fy", 0.0), ("fx", float("nan")), ("fy", float("inf"))])
+def test_non_positive_scales_are_refused_by_the_renderer(kind, attr, value):
+    cam = posed_camera(kind=kind)
+    setattr(cam, attr, value)
+    with pytest.raises(ValueError, match="camera: fx and fy must be positive and finite"):
+        arap_gs.render(single_gaussian((0, 0, 4)), cam)

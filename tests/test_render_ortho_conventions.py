@@ -1,58 +1,19 @@
-"""Conventions of the orthographic camera in the renderer: pixel centres, colour and depth of one
-Gaussian, the SH seen along the camera's axis (the same colour anywhere in the image, unlike a
-pinhole), moving the camera along its axis changes nothing, pixels per unit set the footprint, rects,
-and the camera checks. The projection formula u = fx x + cx, v = fy y + cy is written here."""
+"""What only an orthographic camera does in the renderer: the near limit, the SH seen along the
+camera's axis (the same colour anywhere in the image, unlike a pinhole), moving the camera along its
+axis changes nothing, pixels per unit set the footprint. The checks shared with the pinhole (pixel
+centres, colour and depth of one Gaussian, rect = crop, the scale checks) run for both kinds in
+tests/test_render_conventions.py, whose camera and point helpers these use."""
 
 import numpy as np
-import pytest
 
 import arap_gs
 import render_reference as ref
-from test_render_conventions import rotation, single_gaussian
-
-FX, FY, CX, CY = 8.0, 8.4, 14.3, 11.6  # pixels per world unit; principal point off centre
-
-
-def posed_camera(width=33, height=25, fx=FX, fy=FY, orthographic=True):
-    R = rotation((0.3, 1.0, -0.2), 35.0)
-    centre = np.array([0.5, -1.0, 2.0])
-    return arap_gs.Camera(width, height, fx, fy, CX, CY, R, -R @ centre, orthographic=orthographic)
+from test_render_conventions import CX, CY, brightest, point_at_pixel, random_scene_camera, single_gaussian
+from test_render_conventions import posed_camera as posed
 
 
-def point_at_pixel(cam, u, v, z):
-    """The world point at camera depth z that u = fx x + cx, v = fy y + cy sends to (u, v)."""
-    p_cam = np.array([(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, z])
-    return np.asarray(cam.R_wc).T @ (p_cam - np.asarray(cam.t_wc))
-
-
-def brightest(image):
-    return np.unravel_index(image.argmax(), image.shape)
-
-
-@pytest.mark.parametrize("z", [0.5, 5.0, 12.0])
-def test_isotropic_gaussian_lands_on_its_pixel_at_any_depth(z):
-    cam = posed_camera()
-    i, j = 20, 7
-    point = point_at_pixel(cam, i + 0.5, j + 0.5, z)
-    np.testing.assert_allclose(cam.project(point[None])[0], (i + 0.5, j + 0.5, z), atol=1e-9)
-    alpha = arap_gs.render(single_gaussian(point, sigma=0.1), cam)["alpha"]
-    assert brightest(alpha) == (j, i)
-    np.testing.assert_allclose(alpha[j, i - 1], alpha[j, i + 1], rtol=1e-5)
-    np.testing.assert_allclose(alpha[j - 1, i], alpha[j + 1, i], rtol=1e-5)
-    # a quarter pixel to the right: same pixel, brighter right neighbour
-    alpha = arap_gs.render(single_gaussian(point_at_pixel(cam, i + 0.75, j + 0.5, z), sigma=0.1), cam)["alpha"]
-    assert brightest(alpha) == (j, i) and alpha[j, i + 1] > alpha[j, i - 1]
-
-
-def test_single_gaussian_colour_and_depth():
-    cam = posed_camera()
-    point = point_at_pixel(cam, 10.5, 12.5, 3.0)
-    out = arap_gs.render(single_gaussian(point, colour=(0.9, 0.4, 0.1)), cam, background=(0, 0, 1), depth=True)
-    a = out["alpha"][12, 10]
-    np.testing.assert_allclose(a, 1 / (1 + np.exp(-3.0)), rtol=1e-5)  # centre: G = 1
-    np.testing.assert_allclose(out["rgb"][12, 10], a * np.array([0.9, 0.4, 0.1]) + (1 - a) * np.array([0, 0, 1]),
-                               rtol=1e-5)
-    np.testing.assert_allclose(out["depth"][12, 10], 3.0, rtol=1e-6)
+def posed_camera(**kw):
+    return posed(kind="orthographic", **kw)
 
 
 def test_gaussians_behind_the_near_limit_are_culled():
@@ -92,7 +53,7 @@ def test_the_sh_direction_is_the_camera_axis_wherever_the_gaussian_is():
     axis = np.asarray(cam.R_wc).T @ [0.0, 0.0, 1.0]
     np.testing.assert_allclose(colours[0], ref.sh_colour(d, axis[None], 1)[0], atol=2e-6)
     # a pinhole with the same pose sees each Gaussian along its own ray: the colours differ
-    pinhole = posed_camera(fx=30.0, fy=30.0, orthographic=False)
+    pinhole = posed(kind="pinhole", fx=30.0, fy=30.0)
     p_cam = lambda i, j: np.array([(i + 0.5 - CX) * 4.0 / 30.0, (j + 0.5 - CY) * 4.0 / 30.0, 4.0])
     seen = []
     for i, j in pixels:
@@ -100,14 +61,6 @@ def test_the_sh_direction_is_the_camera_axis_wherever_the_gaussian_is():
         out = arap_gs.render(view_dependent_gaussian(point), pinhole)
         seen.append(out["rgb"][j, i] / out["alpha"][j, i])
     assert np.ptp(np.array(seen), axis=0).max() > 0.05
-
-
-def random_scene_camera(rng, orthographic=True):
-    d = ref.rounded(ref.random_scene(rng, 300, 3))
-    d["f_rest"] *= 3  # view-dependent, so a change of SH direction would show
-    cam = ref.ortho_look_at((0.4, -0.3, 0.0), (0, 0, 4), (0, -1, 0), 48, 40, 14.0)
-    cam.orthographic = orthographic
-    return ref.to_scene(arap_gs, d), cam
 
 
 def moved_back(cam, distance):
@@ -153,21 +106,3 @@ def test_doubling_the_pixels_per_unit_doubles_the_footprint():
         np.testing.assert_allclose(fitted_sigma(alpha, 48, 48, 3), 4.0 * scale * sigma, rtol=1e-4)
         footprints.append((alpha > 0.5 * alpha.max()).sum())
     assert 3.8 <= footprints[1] / footprints[0] <= 4.2  # twice as wide and tall
-
-
-@pytest.mark.parametrize("rect", [(16, 16, 32, 32), (5, 3, 45, 39)])
-def test_rect_render_equals_the_crop_of_the_full_render(rect):
-    scene, cam = random_scene_camera(np.random.default_rng(31))
-    full = arap_gs.render(scene, cam.to_camera(arap_gs), depth=True)
-    part = arap_gs.render(scene, cam.to_camera(arap_gs), depth=True, rect=rect)
-    x0, y0, x1, y1 = rect
-    for key in ("rgb", "alpha", "depth"):
-        np.testing.assert_array_equal(part[key], full[key][y0:y1, x0:x1])
-
-
-@pytest.mark.parametrize("attr, value", [("fx", -1.0), ("fy", 0.0), ("fx", float("nan")), ("fy", float("inf"))])
-def test_non_positive_scales_are_refused_by_the_renderer(attr, value):
-    cam = posed_camera()
-    setattr(cam, attr, value)
-    with pytest.raises(ValueError, match="camera: fx and fy must be positive and finite"):
-        arap_gs.render(single_gaussian((0, 0, 4)), cam)

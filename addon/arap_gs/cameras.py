@@ -24,6 +24,7 @@ import os
 
 import numpy as np
 
+from . import _validate as check
 from .native import core
 
 __all__ = [
@@ -42,24 +43,6 @@ def __getattr__(name):
     if name == "Camera":
         return core().Camera
     raise AttributeError(name)
-
-
-def _vector3(value, name):
-    try:
-        v = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected 3 numbers, got {value!r}") from None
-    if v.shape != (3,):
-        raise ValueError(f"{name}: expected 3 numbers, got shape {v.shape}")
-    if not np.all(np.isfinite(v)):
-        raise ValueError(f"{name}: must be finite, got {v.tolist()}")
-    return v
-
-
-def _positive_int(value, name):
-    if isinstance(value, bool) or int(value) != value or value <= 0:
-        raise ValueError(f"{name}: expected a positive whole number, got {value!r}")
-    return int(value)
 
 
 def load_cameras(path, images_dir=None, require_images=False):
@@ -136,60 +119,60 @@ def orbit_cameras(
     """
     elevations = [float(e) for e in np.atleast_1d(np.asarray(elevations_deg, dtype=np.float64))]
     return core().orbit_cameras(
-        _vector3(center, "center"),
-        float(radius),
-        _positive_int(count, "count"),
+        check.vector3(center, "center"),
+        check.number(radius, "radius"),
+        check.positive_int(count, "count"),
         elevations,
-        _positive_int(width, "width"),
-        _positive_int(height, "height"),
-        float(fov_x_deg),
-        _vector3(up, "up"),
-        float(start_azimuth_deg),
+        check.positive_int(width, "width"),
+        check.positive_int(height, "height"),
+        check.number(fov_x_deg, "fov_x_deg"),
+        check.vector3(up, "up"),
+        check.number(start_azimuth_deg, "start_azimuth_deg"),
     )
 
 
 def orbit_radius(box_min, box_max, fov_x_deg=50.0, width=512, height=512, margin=1.1):
     """Orbit radius at which the bounding sphere of the box fills the narrower
     field of view, times ``margin``."""
-    lo, hi = _vector3(box_min, "box_min"), _vector3(box_max, "box_max")
+    lo, hi = check.vector3(box_min, "box_min"), check.vector3(box_max, "box_max")
     if np.any(hi < lo):
-        raise ValueError(f"box_max {hi.tolist()} must not be below box_min {lo.tolist()}")
-    if not 0 < fov_x_deg < 180:
-        raise ValueError(f"fov_x_deg must be in (0, 180), got {fov_x_deg}")
-    w, h = _positive_int(width, "width"), _positive_int(height, "height")
+        check.refuse("box_max", f"a corner not below box_min {lo.tolist()}", hi)
+    fov_x_deg = check.number_between(fov_x_deg, "fov_x_deg", 0, 180)
+    w, h = check.positive_int(width, "width"), check.positive_int(height, "height")
+    margin = check.number(margin, "margin")
     half_x = np.radians(fov_x_deg) / 2
     half_y = np.arctan(np.tan(half_x) * h / w)
     sphere = max(0.5 * float(np.linalg.norm(hi - lo)), 1e-9)
-    return float(margin) * sphere / np.sin(min(half_x, half_y))
+    return margin * sphere / np.sin(min(half_x, half_y))
 
 
 def look_at(eye, target, up=(0.0, -1.0, 0.0), width=512, height=512, fov_x_deg=50.0):
     """A camera at ``eye`` looking at ``target``, image up along ``up`` (no roll)."""
-    eye, target, up = _vector3(eye, "eye"), _vector3(target, "target"), _vector3(up, "up")
+    eye, target, up = check.vector3(eye, "eye"), check.vector3(target, "target"), check.vector3(up, "up")
     if np.linalg.norm(target - eye) == 0:
-        raise ValueError("look_at: eye and target are the same point")
+        check.refuse("target", "a point other than eye", target)
     if np.linalg.norm(up) == 0:
-        raise ValueError("look_at: up must be non-zero")
-    if not 0 < fov_x_deg < 180:
-        raise ValueError(f"fov_x_deg must be in (0, 180), got {fov_x_deg}")
+        check.refuse("up", "a non-zero vector", up)
+    fov_x_deg = check.number_between(fov_x_deg, "fov_x_deg", 0, 180)
     # Looking straight along `up`, any horizontal direction orients the image.
     fallback = np.roll(np.abs(up), 1)
     return core().look_at_camera(
-        eye, target, up, fallback, _positive_int(width, "width"), _positive_int(height, "height"), float(fov_x_deg)
+        eye, target, up, fallback, check.positive_int(width, "width"), check.positive_int(height, "height"), fov_x_deg
     )
 
 
 def resize_camera(camera, width, height):
     """The same camera for an image of another size (intrinsics scaled per axis; an orthographic
     camera stays orthographic, its pixels per unit scaled likewise)."""
-    return core().resized_camera(camera, _positive_int(width, "width"), _positive_int(height, "height"))
+    width, height = check.positive_int(width, "width"), check.positive_int(height, "height")
+    return core().resized_camera(check.camera(camera), width, height)
 
 
 def estimate_up(cameras):
     """The scene's likely up direction: the normalised mean of the cameras' image
     up vectors (-y camera axis) in world coordinates; (3,) float64."""
     if len(cameras) == 0:
-        raise ValueError("estimate_up: no cameras given")
+        check.refuse("cameras", "at least one camera", got="none")
     ups = np.array([-np.asarray(c.R_wc)[1] for c in cameras])
     mean = ups.mean(axis=0)
     norm = np.linalg.norm(mean)

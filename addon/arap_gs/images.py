@@ -18,6 +18,7 @@ import importlib
 import os
 import pathlib
 
+from . import _validate as check
 from ._image_arrays import as_float_image
 
 __all__ = ["read_image", "write_image", "read_image_info", "image_io_available", "image_io_error"]
@@ -85,5 +86,6 @@ def write_image(image, path, bits=None, quality=95):
     """
     pixels = as_float_image(image, "image")
     if pixels.ndim == 3 and pixels.shape[2] not in (1, 3, 4):
-        raise ValueError(f"image: expected 1, 3 or 4 channels, got {pixels.shape[2]}")
-    _image_core().write_image(pixels, os.fspath(path), 0 if bits is None else int(bits), int(quality))
+        check.refuse("image", "1, 3 or 4 channels", pixels.shape[2])
+    bits = 0 if bits is None else check.integer(bits, "bits")  # the format's own range is checked by the engine
+    _image_core().write_image(pixels, os.fspath(path), bits, check.integer(quality, "quality"))

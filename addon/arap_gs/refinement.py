@@ -29,7 +29,10 @@ import time
 
 import numpy as np
 
-from .native import core, refine_core
+from . import _validate as check
+from ._validate import non_negative_int as _non_negative_int
+from ._validate import positive_int as _positive_int
+from .native import refine_core
 
 __all__ = ["refine", "load_prior", "model_cache_dir", "orbit_around_edit", "moved_mask"]
 
@@ -63,6 +66,8 @@ def load_prior(spec="esrgan", model_cache=None, command_scale=1):
 def moved_mask(deformed, original, threshold=None):
     """(N,) bool: the Gaussians whose centre moved by more than ``threshold`` (scene units;
     default 1e-3 x the diagonal of the original scene's bounding box), as :func:`refine` selects them."""
+    # The same rule as the engine's default_move_threshold and moved_rows (native/refine/refine_inputs.cpp),
+    # which _refine does not expose; tests/test_refine_run.py checks the two against each other.
     _check_pair(deformed, original)
     if threshold is None or threshold < 0:  # negative: the default, as refine() reads it
         m = original.means.astype(np.float64)  # double throughout, as the engine selects them
@@ -137,9 +142,7 @@ def refine(deformed, original, cameras=None, images=None, *, orbit=24, size=256,
     t_prior = time.perf_counter()
     cameras, gt = _supervision(deformed, original, cameras, images, orbit, size, up, settings.get("move_threshold"))
     if out is not None:
-        if not isinstance(out, core().Scene):
-            raise ValueError(f"out: expected an arap_gs.Scene, got {type(out).__name__}")
-        _check_pair(out, deformed, "out")
+        _check_pair(deformed, out, "out")
     # The engine refines a copy, so that an error part-way (a failing prior, say) leaves `out`
     # (which may be `deformed` itself) as it was; the result is copied in once the run is done.
     work = deformed.copy()
@@ -173,8 +176,7 @@ def _supervision(deformed, original, cameras, images, orbit, size, up, threshold
     if not cameras:
         raise ValueError("cameras: the list is empty")
     for i, c in enumerate(cameras):
-        if not isinstance(c, core().Camera):
-            raise ValueError(f"cameras[{i}]: expected an arap_gs.Camera, got {type(c).__name__}")
+        check.camera(c, f"cameras[{i}]")
     if images is None:
         return cameras, None
     if isinstance(images, (str, os.PathLike)):
@@ -200,22 +202,11 @@ def _copy_scene(src, dst):
         setattr(dst, name, getattr(src, name))
 
 
-def _check_pair(a, b, name="original"):
-    scene_type = core().Scene
-    if not isinstance(a, scene_type) or not isinstance(b, scene_type):
-        raise ValueError(f"{name}: expected arap_gs.Scene objects")
-    if a.count != b.count or a.sh_degree != b.sh_degree:
-        raise ValueError(f"{name}: has {b.count} Gaussians of SH degree {b.sh_degree}, the deformed scene "
-                         f"{a.count} of degree {a.sh_degree}; refinement needs the scene the deformation started from")
-
-
-def _positive_int(value, name):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name}: expected a positive integer, got {value!r}")
-    return int(value)
-
-
-def _non_negative_int(value, name):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise ValueError(f"{name}: expected a non-negative integer, got {value!r}")
-    return int(value)
+def _check_pair(deformed, other, name="original"):
+    """Both are Scenes, ``other`` (the argument ``name``) with the deformed scene's Gaussians."""
+    check.scene(deformed, "deformed")
+    check.scene(other, name)
+    if other.count != deformed.count or other.sh_degree != deformed.sh_degree:
+        raise ValueError(f"{name}: has {other.count} Gaussians of SH degree {other.sh_degree}, the deformed scene "
+                         f"{deformed.count} of degree {deformed.sh_degree}; refinement needs the scene the "
+                         "deformation started from")

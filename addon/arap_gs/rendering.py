@@ -22,10 +22,7 @@ For a loop (an optimiser, a viewport) keep one :class:`Renderer`: it reuses its 
 :func:`render_backward` are one-shot conveniences. Both release the GIL while they compute.
 """
 
-import numbers
-
-import numpy as np
-
+from . import _validate as check
 from .cameras import resize_camera
 from .native import core
 
@@ -37,9 +34,9 @@ def _camera_at(camera, width, height):
     ``width`` / ``height`` the other keeps the aspect ratio (rounded)."""
     if width is None and height is None:
         return camera
-    _check_camera(camera)
-    width = _positive_int(width, "width") if width is not None else None
-    height = _positive_int(height, "height") if height is not None else None
+    check.camera(camera)
+    width = check.positive_int(width, "width") if width is not None else None
+    height = check.positive_int(height, "height") if height is not None else None
     if width is None:
         width = max(1, int(round(camera.width * height / camera.height)))
     if height is None:
@@ -75,23 +72,27 @@ class Renderer:
         out         a dict returned by an earlier call with the same image size: its arrays are
                     overwritten and returned (saves allocating fresh memory in a loop)
         """
-        if not isinstance(scene, core().Scene):
-            raise ValueError(f"scene: expected an arap_gs.Scene, got {type(scene).__name__}")
-        camera = _camera_at(camera, width, height)
-        _check_camera(camera)
-        return self._native.forward(
-            scene, camera, _background(background), _rect(rect), bool(depth),
-            _sh_degree(sh_degree), _subset(subset, scene.count), _threads(threads), _out(out))
+        check.scene(scene)
+        camera = check.camera(_camera_at(camera, width, height))
+        background = check.vector3(background, "background").tolist()
+        if rect is not None:
+            rect = check.integers(rect, "rect", 4, "four integers (x0, y0, x1, y1)")
+        sh_degree = 3 if sh_degree is None else check.integer(sh_degree, "sh_degree", 0, 3)
+        if subset is not None:
+            subset = check.indices(subset, "subset", scene.count)
+        threads = check.non_negative_int(threads, "threads")
+        return self._native.forward(scene, camera, background, rect, bool(depth), sh_degree, subset, threads,
+                                    check.optional_dict(out, "out"))
 
     def backward(self, v_rgb, v_alpha=None, out=None):
         """Gradients of the last render's loss; see the module docstring for the shapes.
 
         ``out``: a dict returned by an earlier call for as many Gaussians, whose arrays are overwritten.
         """
-        v_rgb = _float_array(v_rgb, "v_rgb")
+        v_rgb = check.numeric_array(v_rgb, "v_rgb")
         if v_alpha is not None:
-            v_alpha = _float_array(v_alpha, "v_alpha")
-        return self._native.backward(v_rgb, v_alpha, _out(out))
+            v_alpha = check.numeric_array(v_alpha, "v_alpha")
+        return self._native.backward(v_rgb, v_alpha, check.optional_dict(out, "out"))
 
     @property
     def stats(self):
@@ -115,76 +116,3 @@ def render_backward(scene, camera, v_rgb, v_alpha=None, background=(0.0, 0.0, 0.
     renderer = Renderer()
     renderer.render(scene, camera, background, width, height, rect, False, sh_degree, subset, threads)
     return renderer.backward(v_rgb, v_alpha)
-
-
-def _check_camera(camera):
-    if not isinstance(camera, core().Camera):
-        raise ValueError(f"camera: expected an arap_gs.Camera, got {type(camera).__name__}")
-
-
-def _positive_int(value, name):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value <= 0:
-        raise ValueError(f"{name}: expected a positive integer, got {value!r}")
-    return int(value)
-
-
-def _background(value):
-    try:
-        bg = np.asarray(value, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
-        raise ValueError(f"background: expected three numbers, got {value!r}") from None
-    if bg.shape != (3,) or not np.all(np.isfinite(bg)):
-        raise ValueError(f"background: expected three finite numbers, got {value!r}")
-    return [float(c) for c in bg]
-
-
-def _rect(value):
-    if value is None:
-        return None
-    try:
-        items = list(value)
-    except TypeError:
-        raise ValueError(f"rect: expected (x0, y0, x1, y1), got {value!r}") from None
-    if len(items) != 4 or not all(isinstance(v, numbers.Integral) and not isinstance(v, bool) for v in items):
-        raise ValueError(f"rect: expected four integers (x0, y0, x1, y1), got {value!r}")
-    return [int(v) for v in items]
-
-
-def _sh_degree(value):
-    if value is None:
-        return 3
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 0 <= value <= 3:
-        raise ValueError(f"sh_degree: expected 0..3 or None, got {value!r}")
-    return int(value)
-
-
-def _subset(value, count):
-    if value is None:
-        return None
-    idx = np.asarray(value)
-    if idx.ndim != 1 or not (idx.size == 0 or np.issubdtype(idx.dtype, np.integer)):
-        raise ValueError(f"subset: expected a 1-D array of integer indices, got shape {idx.shape} {idx.dtype}")
-    idx = np.ascontiguousarray(idx, dtype=np.int64)
-    if idx.size and (idx.min() < 0 or idx.max() >= count):
-        raise ValueError(f"subset: indices must lie in 0..{count - 1}")
-    return idx
-
-
-def _threads(value):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 0:
-        raise ValueError(f"threads: expected an integer >= 0, got {value!r}")
-    return int(value)
-
-
-def _out(value):
-    if value is not None and not isinstance(value, dict):
-        raise ValueError(f"out: expected a dict returned by an earlier call, got {type(value).__name__}")
-    return value
-
-
-def _float_array(value, name):
-    arr = np.asarray(value)
-    if not np.issubdtype(arr.dtype, np.number):
-        raise ValueError(f"{name}: expected a numeric array, got dtype {arr.dtype}")
-    return np.ascontiguousarray(arr, dtype=np.float32)
-

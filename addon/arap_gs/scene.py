@@ -21,6 +21,7 @@ import os
 
 import numpy as np
 
+from . import _validate as check
 from .native import core
 
 __all__ = ["Scene", "load_ply", "save_ply", "scene_info", "scene_from_arrays"]
@@ -52,7 +53,7 @@ def save_ply(scene, path, ascii=False, keep_source_layout=True):
     the same bytes); otherwise, and for scenes made in memory, the standard
     3DGS layout followed by the extra properties.
     """
-    core().write_ply(scene, os.fspath(path), bool(ascii), bool(keep_source_layout))
+    core().write_ply(check.scene(scene), os.fspath(path), bool(ascii), bool(keep_source_layout))
 
 
 def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, normals=None):
@@ -60,9 +61,7 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
 
     The SH degree follows from ``f_rest``'s width (0, 9, 24 or 45 columns).
     """
-    means = np.asarray(means, dtype=np.float32)
-    if means.ndim != 2 or means.shape[1] != 3:
-        raise ValueError(f"means: expected an array of shape (N, 3), got {means.shape}")
+    means = check.array_of_shape(means, "means", (None, 3))
     n = means.shape[0]
     if f_rest is not None:
         f_rest = np.asarray(f_rest, dtype=np.float32)
@@ -70,7 +69,7 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
     rest_width = 0 if f_rest is None else f_rest.shape[1] if f_rest.ndim == 2 else (f_rest.size // n if n else 0)
     degrees = {0: 0, 9: 1, 24: 2, 45: 3}
     if rest_width not in degrees:
-        raise ValueError(f"f_rest: expected 0, 9, 24 or 45 columns, got {rest_width}")
+        check.refuse("f_rest", "0, 9, 24 or 45 columns", rest_width)
     scene = core().Scene(n, degrees[rest_width], normals is not None)
     scene.means = means
     scene.f_dc = f_dc
@@ -86,6 +85,7 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
 
 def scene_info(scene, path=None):
     """A JSON-ready summary: count, SH degree, bounds, normals, extra properties."""
+    check.scene(scene)
     info = {
         "count": int(scene.count),
         "sh_degree": int(scene.sh_degree),

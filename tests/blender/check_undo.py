@@ -40,16 +40,24 @@ def push(message):
     assert bpy.ops.ed.undo_push(message=message) == {"FINISHED"}
 
 
-def test_undo_and_redo_restore_deform_live_and_reset_exactly(fresh, data, addon):
-    from arap_gs.blender import api, live
+def playbot_with_handles(data):
+    """The playbot imported (800 nodes) with an anchor at its top and a drag handle at its bottom
+    (the nearest Gaussians, radius 0.4); returns the object's name and the drag handle."""
+    from arap_gs.blender import api
 
     obj = api.import_ply(data(PLAYBOT), axis="Y_DOWN")
-    name = obj.name
     obj.arap_gs.nodes = 800
     p = sd.positions(obj)
     world = lambda q: tuple(obj.matrix_world @ Vector([float(v) for v in q]))  # noqa: E731
     api.add_handle(obj, "ANCHOR", at="NEAREST", location=world(p[np.argmax(p[:, 1])]), radius=0.4)
     drag = api.add_handle(obj, "DRAG", at="NEAREST", location=world(p[np.argmin(p[:, 1])]), radius=0.4)
+    return obj.name, drag
+
+
+def test_undo_and_redo_restore_deform_live_and_reset_exactly(fresh, data, addon):
+    from arap_gs.blender import api, live
+
+    name, drag = playbot_with_handles(data)
     drag.location.x += 0.2
     drag.rotation_euler.y = math.radians(15)
     bpy.context.view_layer.update()
@@ -95,18 +103,12 @@ def test_undo_and_redo_restore_deform_live_and_reset_exactly(fresh, data, addon)
 def test_undo_and_redo_keep_live_mode_as_it_is(fresh, data):
     """Live is a mode of the session: Ctrl-Z after a live drag keeps it on (it once went back to
     a state with Live off, silently), and a file opened afterwards starts with nothing live."""
-    from arap_gs.blender import api, live
+    from arap_gs.blender import live
 
-    obj = api.import_ply(data(PLAYBOT), axis="Y_DOWN")
-    name = obj.name
-    obj.arap_gs.nodes = 800
-    p = sd.positions(obj)
-    world = lambda q: tuple(obj.matrix_world @ Vector([float(v) for v in q]))  # noqa: E731
-    api.add_handle(obj, "ANCHOR", at="NEAREST", location=world(p[np.argmax(p[:, 1])]), radius=0.4)
-    drag = api.add_handle(obj, "DRAG", at="NEAREST", location=world(p[np.argmin(p[:, 1])]), radius=0.4)
+    name, drag = playbot_with_handles(data)
     bpy.context.view_layer.update()
     push("handles placed")
-    obj.arap_gs.live = True
+    bpy.data.objects[name].arap_gs.live = True
     push("Live on")
     drag = bpy.data.objects[drag.name]
     drag.location.z += 0.2

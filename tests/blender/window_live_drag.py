@@ -26,7 +26,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import open_sidebar_tab, run_steps, screenshot, view3d  # noqa: E402
+from window_steps import open_sidebar_tab, run_steps, screenshot, sidebar_region, view3d  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 
@@ -159,8 +159,7 @@ def _named(step, name):
 
 def sidebar_screenshot():
     RESULTS["sidebar"] = screenshot(os.path.join(OUT, "sidebar.png"))
-    _, _, regions = view3d()
-    RESULTS["sidebar_region"] = [regions["UI"].x, regions["UI"].y, regions["UI"].width, regions["UI"].height]
+    RESULTS["sidebar_region"] = sidebar_region()
 
 
 STEPS = [(1.0, prepare), (1.0, open_sidebar_tab)]

@@ -18,7 +18,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import open_sidebar_tab, run_steps, view3d  # noqa: E402
+from window_steps import open_sidebar_tab, run_steps, screenshot, sidebar_region, view3d  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
@@ -54,13 +54,9 @@ def prepare_view():
         obj.select_set(False)  # active but unselected: no selection outline over the splats
 
 
-def screenshot():
-    path = os.path.join(OUT, "sidebar.png")
-    window, area, regions = view3d()
-    with bpy.context.temp_override(window=window, area=area):
-        bpy.ops.screen.screenshot(filepath=path)
-    RESULTS["screenshot"] = path
-    RESULTS["sidebar_region"] = [regions["UI"].x, regions["UI"].y, regions["UI"].width, regions["UI"].height]
+def sidebar_screenshot():
+    RESULTS["screenshot"] = screenshot(os.path.join(OUT, "sidebar.png"))
+    RESULTS["sidebar_region"] = sidebar_region()
 
 
 def front_orthographic_view():
@@ -71,11 +67,8 @@ def front_orthographic_view():
 
 
 def ortho_screenshot():
-    path = os.path.join(OUT, "ortho_front.png")
     window, area, regions = view3d()
-    with bpy.context.temp_override(window=window, area=area):
-        bpy.ops.screen.screenshot(filepath=path)
-    RESULTS["ortho_screenshot"] = path
+    RESULTS["ortho_screenshot"] = screenshot(os.path.join(OUT, "ortho_front.png"))
     RESULTS["ortho_is_perspective"] = bool(area.spaces.active.region_3d.is_perspective)
     RESULTS["view_region"] = [regions["WINDOW"].x, regions["WINDOW"].y, regions["WINDOW"].width,
                               regions["WINDOW"].height]
@@ -90,11 +83,7 @@ def hide_splats():
 
 def nothing_to_draw_screenshot():
     """Rendered shading with no visible splat: the view says why it is empty."""
-    path = os.path.join(OUT, "nothing_to_draw.png")
-    window, area, regions = view3d()
-    with bpy.context.temp_override(window=window, area=area):
-        bpy.ops.screen.screenshot(filepath=path)
-    RESULTS["nothing_screenshot"] = path
+    RESULTS["nothing_screenshot"] = screenshot(os.path.join(OUT, "nothing_to_draw.png"))
     for name in ("Figure", "Bar"):
         bpy.data.objects[name].hide_set(False)
 
@@ -186,7 +175,7 @@ def finish_f12():
     return True
 
 
-STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, screenshot), (0.5, front_orthographic_view),
+STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, sidebar_screenshot), (0.5, front_orthographic_view),
          (4.0, ortho_screenshot), (0.5, hide_splats), (2.0, nothing_to_draw_screenshot), (2.0, deform_and_undo),
          (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
          (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]

@@ -23,6 +23,12 @@ def screenshot(path):
     return path
 
 
+def sidebar_region():
+    """[x, y, width, height] of the 3D view's sidebar in window pixels (to crop screenshots)."""
+    ui = view3d()[2]["UI"]
+    return [ui.x, ui.y, ui.width, ui.height]
+
+
 def open_sidebar_tab(steps=3):
     """Ctrl+Wheel over the sidebar steps through its tabs: Item, Tool, View, ARAP-GS."""
     window, area, regions = view3d()

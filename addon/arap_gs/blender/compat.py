@@ -8,8 +8,6 @@ docs/blender.md ("Versions").
 
 import bpy
 
-VERSION = bpy.app.version
-
 
 def new_group_socket(group, in_out, name, socket_type):
     """Adds an input ('INPUT') or output ('OUTPUT') socket to a node group.
@@ -58,17 +56,6 @@ def mark_as_modifier(group):
     """4.1+ lists only node groups flagged as modifiers in the Add Modifier menu."""
     if hasattr(group, "is_modifier"):
         group.is_modifier = True
-
-
-# Principled BSDF inputs renamed in 4.0.
-_PRINCIPLED_NAMES_4 = {"Emission": "Emission Color", "Subsurface": "Subsurface Weight",
-                       "Specular": "Specular IOR Level", "Transmission": "Transmission Weight"}
-
-
-def principled_input(node, name):
-    if VERSION >= (4, 0, 0):
-        name = _PRINCIPLED_NAMES_4.get(name, name)
-    return node.inputs[name]
 
 
 def set_material_transparent(material):

@@ -21,25 +21,30 @@ def draw_native_missing(layout, context):
     draw_label(box, context, native.native_error() or "")
 
 
-class SplatSubpanel:
-    """Where the sidebar's subpanels live, and when they show: an active splat object."""
+class SidebarPanel:
+    """Where the panels live: View3D > Sidebar > ARAP-GS."""
 
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "ARAP-GS"
+
+
+class SplatSubpanel(SidebarPanel):
+    """A subpanel of the main one, shown for an active splat object, which ``draw_splat`` draws."""
+
     bl_parent_id = "ARAPGS_PT_main"
 
     @classmethod
     def poll(cls, context):
         return active_splat(context) is not None
 
+    def draw(self, context):
+        self.draw_splat(self.layout, context, active_splat(context))
 
-class ARAPGS_PT_main(bpy.types.Panel):
+
+class ARAPGS_PT_main(SidebarPanel, bpy.types.Panel):
     bl_idname = "ARAPGS_PT_main"
     bl_label = "ARAP-GS"
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "ARAP-GS"
 
     def draw(self, context):
         layout = self.layout
@@ -68,9 +73,7 @@ class ARAPGS_PT_handles(SplatSubpanel, bpy.types.Panel):
     bl_idname = "ARAPGS_PT_handles"
     bl_label = "Handles"
 
-    def draw(self, context):
-        layout = self.layout
-        splat = active_splat(context)
+    def draw_splat(self, layout, context, splat):
         row = layout.row(align=True)
         op = row.operator("arap_gs.add_handle", text="Drag", icon="ADD")
         op.kind, op.at = "DRAG", "SELECTED" if context.mode == "EDIT_MESH" else "CURSOR"
@@ -100,9 +103,7 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
     bl_idname = "ARAPGS_PT_edit"
     bl_label = "Deform"
 
-    def draw(self, context):
-        layout = self.layout
-        splat = active_splat(context)
+    def draw_splat(self, layout, context, splat):
         s = so.settings(splat)
         row = layout.row(align=True)
         row.scale_y = 1.4

@@ -25,8 +25,3 @@ def build_recipe(parameters, handles, region=None):
         box_min, box_max = (list(map(float, corner)) for corner in region)
         recipe["region"] = {"box_min": box_min, "box_max": box_max}
     return recipe
-
-
-def support_key(handles):
-    """What must stay equal for a Deformer's factorisation to be reused: kinds, centres, radii."""
-    return tuple((h["kind"], tuple(round(c, 9) for c in h["center"]), round(h["radius"], 9)) for h in handles)

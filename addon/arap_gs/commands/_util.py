@@ -1,7 +1,6 @@
 """Helpers shared by the CLI commands: progress on stderr, safe output paths, JSON reports."""
 
 import json
-import math
 import os
 import sys
 import tempfile
@@ -65,14 +64,3 @@ def write_json(path, data):
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
-
-
-def parse_floats(text, count, name):
-    """``count`` comma-separated finite numbers from option ``--name``, or ValueError naming it."""
-    try:
-        values = [float(v) for v in text.split(",")]
-    except ValueError:
-        values = []
-    if len(values) != count or not all(math.isfinite(v) for v in values):
-        raise ValueError(f"--{name}: expected {count} comma-separated numbers, got {text!r}")
-    return values

@@ -89,7 +89,8 @@ def _db(value):
 def run(args):
     from ..refinement import load_prior, refine
     from ..scene import load_ply, save_ply
-    from ._util import check_output_path, parse_floats, write_json
+    from .._validate import comma_separated_numbers
+    from ._util import check_output_path, write_json
 
     t0 = time.perf_counter()
     for path in (args.output, args.report):
@@ -102,7 +103,7 @@ def run(args):
     original = load_ply(args.original)
     prior = load_prior(args.prior, command_scale=args.prior_scale)
     settings = dict(update_every=args.update_every, views_per_update=args.views_per_update,
-                    background=parse_floats(args.background, 3, "background"), eval_every=args.eval_every,
+                    background=comma_separated_numbers(args.background, 3, "--background"), eval_every=args.eval_every,
                     threads=args.threads, prior_resolution=args.prior_resolution)
     if args.move_threshold is not None:
         settings["move_threshold"] = args.move_threshold
@@ -111,7 +112,7 @@ def run(args):
     t_load = time.perf_counter()
     refined, report = refine(
         deformed, original, cameras=args.cameras, images=args.images, orbit=args.orbit, size=args.size,
-        up=parse_floats(args.up, 3, "up"), prior=prior, iterations=args.iterations, seed=args.seed,
+        up=comma_separated_numbers(args.up, 3, "--up"), prior=prior, iterations=args.iterations, seed=args.seed,
         progress=_progress_printer(args.quiet), **settings)
     t_refine = time.perf_counter()
     save_ply(refined, args.output)

@@ -65,7 +65,8 @@ def run(args):
     from ..images import image_io_error, write_image
     from ..rendering import Renderer
     from ..scene import load_ply
-    from ._util import StageProgress, check_output_path, parse_floats
+    from .._validate import comma_separated_numbers, positive_int
+    from ._util import StageProgress, check_output_path
 
     reason = image_io_error()
     if reason:
@@ -75,10 +76,9 @@ def run(args):
     if ext not in (".png", ".jpg", ".jpeg", ".exr"):
         raise ValueError(f"{args.output}: the extension must be .png, .jpg, .jpeg or .exr")
     for name in ("width", "height"):
-        value = getattr(args, name)
-        if value is not None and value <= 0:
-            raise ValueError(f"--{name}: expected a positive number of pixels, got {value}")
-    background = parse_floats(args.background, 3, "background")
+        if getattr(args, name) is not None:
+            positive_int(getattr(args, name), f"--{name}")
+    background = comma_separated_numbers(args.background, 3, "--background")
     check_output_path(args.output, args.scene)
 
     progress = StageProgress(args.quiet)
@@ -87,13 +87,12 @@ def run(args):
     if args.orbit is not None:
         if args.index is not None:
             raise ValueError("--index selects a dataset camera; it cannot be used with --orbit")
-        if args.orbit <= 0:
-            raise ValueError(f"--orbit: expected a positive number of views, got {args.orbit}")
+        positive_int(args.orbit, "--orbit")
         # Square views unless told otherwise; one of --width/--height alone gives both.
         width = args.width or args.height or 512
         height = args.height or width
-        cameras = orbit_views(scene, args.orbit, width, height, parse_floats(args.up, 3, "up"), args.elevation,
-                              args.fov)
+        up = comma_separated_numbers(args.up, 3, "--up")
+        cameras = orbit_views(scene, args.orbit, width, height, up, args.elevation, args.fov)
         paths = numbered_paths(args.output, len(cameras))
         size = {}
     else:

@@ -30,16 +30,16 @@ from .attributes import VALUE_KEY, read_attribute, write_attribute
 
 BASE, EXACT_ROTATION, EXACT_LOG_SCALE, EXACT_OPACITY, NORMAL = (
     "radiance:base", "arapgs_rotation", "arapgs_log_scale", "arapgs_opacity", "arapgs_normal")
-# Attribute name -> (data type, floats per point, foreach_get/set key).
+# Attribute name -> its data type.
 _TYPES = {
-    "position": ("FLOAT_VECTOR", 3, "vector"),
-    "rotation": ("QUATERNION", 4, "value"),
-    "scale": ("FLOAT_VECTOR", 3, "vector"),
-    BASE: ("FLOAT4", 4, "vector"),
-    EXACT_ROTATION: ("FLOAT4", 4, "vector"),
-    EXACT_LOG_SCALE: ("FLOAT_VECTOR", 3, "vector"),
-    EXACT_OPACITY: ("FLOAT", 1, "value"),
-    NORMAL: ("FLOAT_VECTOR", 3, "vector"),
+    "position": "FLOAT_VECTOR",
+    "rotation": "QUATERNION",
+    "scale": "FLOAT_VECTOR",
+    BASE: "FLOAT4",
+    EXACT_ROTATION: "FLOAT4",
+    EXACT_LOG_SCALE: "FLOAT_VECTOR",
+    EXACT_OPACITY: "FLOAT",
+    NORMAL: "FLOAT_VECTOR",
 }
 # What Blender draws for a missing built-in (draw_cache_impl_gsplat.cc).
 _DEFAULTS = {"scale": (1e-3, 1e-3, 1e-3), "rotation": (0.0, 0.0, 0.0, 1.0), BASE: (0.0, 0.0, 0.0, 0.5)}
@@ -103,10 +103,6 @@ def attribute_names(record, fields):
     if "normals" in fields and record["has_normals"]:
         names.append(NORMAL)
     return names
-
-
-def _type_of(name):
-    return _TYPES.get(name, ("FLOAT_VECTOR", 3, "vector"))  # radiance:sh_<k>
 
 
 # --- attribute access ------------------------------------------------------------------------
@@ -192,9 +188,9 @@ def write_scene(data, scene, record, fields, exact=None):
         if name.startswith("radiance:sh_"):
             write_attribute(data, name, "FLOAT_VECTOR", buffers["sh"][int(name[len("radiance:sh_"):])])
         elif name == NORMAL:
-            write_attribute(data, NORMAL, "FLOAT_VECTOR", scene.normals)
+            write_attribute(data, NORMAL, _TYPES[NORMAL], scene.normals)
         else:
-            write_attribute(data, name, _TYPES[name][0], buffers[_BUFFER[name]])
+            write_attribute(data, name, _TYPES[name], buffers[_BUFFER[name]])
     data.update_tag()
 
 

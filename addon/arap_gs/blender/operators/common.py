@@ -1,4 +1,7 @@
-"""What every operator shares: reporting errors the user can act on."""
+"""What the operators share: reporting errors the user can act on, the file browser's filter,
+and making one object the selected, active one."""
+
+from bpy.props import StringProperty
 
 from ... import native
 
@@ -15,3 +18,16 @@ def report_failure(operator, exc):
 
 # Errors an operator turns into a report (anything else is a bug and keeps its traceback).
 USER_ERRORS = (ValueError, OSError, ImportError, RuntimeError)
+
+
+def file_filter(pattern):
+    """The hidden ``filter_glob`` property of a file-browser operator: the files it shows."""
+    return StringProperty(default=pattern, options={"HIDDEN"}, name="Filter", description="Files shown in the browser")
+
+
+def select_only(context, obj):
+    """Deselects every other object and makes ``obj`` selected and active."""
+    for other in context.selected_objects:
+        other.select_set(False)
+    obj.select_set(True)
+    context.view_layer.objects.active = obj

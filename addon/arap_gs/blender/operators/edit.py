@@ -7,7 +7,7 @@ from bpy_extras.io_utils import ExportHelper
 from .. import api
 from ..adapter import handles as ah
 from ..selection import active_splat
-from .common import USER_ERRORS, report_failure
+from .common import USER_ERRORS, file_filter, report_failure, select_only
 
 
 def _object_mode(context):
@@ -50,51 +50,53 @@ class ARAPGS_OT_add_handle(SplatOperator, bpy.types.Operator):
         except USER_ERRORS as exc:
             return report_failure(self, exc)
         if context.mode == "OBJECT":
-            for obj in context.selected_objects:
-                obj.select_set(False)
-            empty.select_set(True)
-            context.view_layer.objects.active = empty
+            select_only(context, empty)
         self.report({"INFO"}, f"Added {empty.name} (radius {empty.empty_display_size:.3g})")
         return {"FINISHED"}
 
 
-class ARAPGS_OT_remove_handle(bpy.types.Operator):
+class HandleOperator:
+    """An operator on one handle empty: the one named ``name``, else the active object."""
+
+    name: StringProperty(name="Handle", description="Name of the handle empty (empty: the active object)")
+
+    def target_handle(self, context):
+        """The handle, or None after reporting that there is none."""
+        empty = bpy.data.objects.get(self.name) if self.name else context.active_object
+        if empty is not None and empty.arap_gs_handle.is_handle:
+            return empty
+        self.report({"ERROR"}, f"no handle named {self.name!r}" if self.name else "select a handle empty")
+        return None
+
+
+class ARAPGS_OT_remove_handle(HandleOperator, bpy.types.Operator):
     """Remove a handle (the active one, or the one named)"""
 
     bl_idname = "arap_gs.remove_handle"
     bl_label = "Remove Handle"
     bl_options = {"REGISTER", "UNDO"}
 
-    name: StringProperty(name="Handle", description="Name of the handle empty (empty: the active object)")
-
     def execute(self, context):
-        empty = bpy.data.objects.get(self.name) if self.name else context.active_object
-        if empty is None or not empty.arap_gs_handle.is_handle:
-            self.report({"ERROR"}, "select a handle empty to remove")
+        empty = self.target_handle(context)
+        if empty is None:
             return {"CANCELLED"}
         bpy.data.objects.remove(empty)
         return {"FINISHED"}
 
 
-class ARAPGS_OT_select_handle(bpy.types.Operator):
+class ARAPGS_OT_select_handle(HandleOperator, bpy.types.Operator):
     """Select this handle and make it active (then move, rotate or scale it)"""
 
     bl_idname = "arap_gs.select_handle"
     bl_label = "Select Handle"
     bl_options = {"REGISTER", "UNDO"}
 
-    name: StringProperty(name="Handle", description="Name of the handle empty")
-
     def execute(self, context):
-        empty = bpy.data.objects.get(self.name)
+        empty = self.target_handle(context)
         if empty is None:
-            self.report({"ERROR"}, f"no object named {self.name!r}")
             return {"CANCELLED"}
         _object_mode(context)
-        for obj in context.selected_objects:
-            obj.select_set(False)
-        empty.select_set(True)
-        context.view_layer.objects.active = empty
+        select_only(context, empty)
         return {"FINISHED"}
 
 
@@ -176,8 +178,7 @@ class ARAPGS_OT_write_recipe(SplatOperator, bpy.types.Operator, ExportHelper):
     bl_options = {"REGISTER"}
 
     filename_ext = ".json"
-    filter_glob: StringProperty(default="*.json", options={"HIDDEN"}, name="Filter",
-                                description="Files shown in the browser")
+    filter_glob: file_filter("*.json")
 
     def execute(self, context):
         try:

@@ -1,14 +1,14 @@
 """File > Import / Export > Gaussian Splat (.ply)."""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ...bridge.settings import ExportSettings, ImportSettings
 from .. import api
 from ..adapter import splat_object as so
 from ..selection import active_splat
-from .common import USER_ERRORS, report_failure
+from .common import USER_ERRORS, file_filter, report_failure
 
 AXIS_ITEMS = [
     ("Y_DOWN", "Y Down (COLMAP / 3DGS)", "-Y is up in the file: the object is rotated -90 degrees about X"),
@@ -25,8 +25,7 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
     bl_options = {"REGISTER", "UNDO", "PRESET"}
 
     filename_ext = ".ply"
-    filter_glob: StringProperty(default="*.ply", options={"HIDDEN"}, name="Filter",
-                                description="Files shown in the browser")
+    filter_glob: file_filter("*.ply")
     axis: EnumProperty(name="Up Axis", description="Which way is up in the file (set as the object's rotation; "
                        "the data keep the file's axes)", items=AXIS_ITEMS, default="Y_DOWN")
     quality: BoolProperty(name="Quality Display", description="Start in the ellipsoid display mode",
@@ -66,8 +65,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     bl_options = {"REGISTER"}
 
     filename_ext = ".ply"
-    filter_glob: StringProperty(default="*.ply", options={"HIDDEN"}, name="Filter",
-                                description="Files shown in the browser")
+    filter_glob: file_filter("*.ply")
     apply_transform: BoolProperty(
         name="Apply Transform",
         description="Bake the object's placement since import (location, rotation, uniform scale) into "
