@@ -101,6 +101,10 @@ if(ARAPGS_WITH_TORCH)
   find_package(Torch CONFIG QUIET)
   if(Torch_FOUND)
     arapgs_area(refine)
+    # The image priors (ESRGAN with its layers-model reader, TorchScript, external command, the factory)
+    # live in refine/priors/ and build into the same library.
+    file(GLOB _prior_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/refine/priors/*.cpp)
+    target_sources(arapgs_refine PRIVATE ${_prior_sources})
     target_link_libraries(arapgs_refine PUBLIC arapgs_render arapgs_core ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
     if(ARAPGS_WITH_IMAGES)  # the command prior exchanges images with its program as files
       target_link_libraries(arapgs_refine PRIVATE arapgs_image)

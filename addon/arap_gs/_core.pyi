@@ -160,10 +160,17 @@ class ArapSolver:
     def energy(self) -> float: ...
     def energy_of(self, positions: ArrayLike) -> float: ...
 
+class Recipe:
+    """A parsed and validated edit recipe (see arap_gs.deformation)."""
+
+    def to_json(self) -> str:
+        """The recipe with every field spelled out (rotations as quaternions)."""
+
+
 class Deformer:
     """The ARAP edit pipeline over a scene (precompute in the constructor; solve and apply reuse it)."""
 
-    def __init__(self, scene: Scene, recipe_json: str,
+    def __init__(self, scene: Scene, recipe: Recipe,
                  progress: Optional[Callable[[str, float], bool]] = None) -> None: ...
     def solve(self, handles_json: Optional[str] = None) -> str:
         """Solves for the recipe's handles (or these); returns the report JSON."""
@@ -202,7 +209,8 @@ def read_ply(path: str, drop_nonfinite: bool = False) -> tuple[Scene, dict[str, 
 def write_ply(scene: Scene, path: str, ascii: bool = False, keep_source_layout: bool = True) -> None: ...
 def knn(points: ArrayLike, queries: ArrayLike, k: int) -> tuple[NDArray[np.int32], NDArray[np.float32]]:
     """(indices (M, k), squared distances (M, k)), ascending; ties list the lower index first."""
-def normalize_recipe(recipe_json: str, source: str = "recipe") -> str: ...
+def parse_recipe(recipe_json: str, source: str = "recipe") -> Recipe:
+    """Parses and validates a recipe; an error starts with ``source`` and names the key."""
 def rotate_sh(coeffs: ArrayLike, R: ArrayLike) -> NDArray[np.float32]: ...
 def transform_scene(scene: Scene, matrix: ArrayLike) -> None: ...
 def load_cameras(path: str, images_dir: str = "", require_images: bool = False,
@@ -225,6 +233,10 @@ def ssim_backward(a: np.ndarray, b: np.ndarray) -> tuple[float, NDArray[np.float
 def dai(originals: Sequence[np.ndarray], edited: Sequence[np.ndarray], handles: Sequence[np.ndarray],
         targets: Sequence[np.ndarray], gammas: Sequence[int], normalisation: str, border: str,
         outside: str) -> dict[str, Any]: ...
+def dai_world_points(originals: Sequence[np.ndarray], edited: Sequence[np.ndarray], cameras: Sequence[Camera],
+                     handles: np.ndarray, targets: np.ndarray, gammas: Sequence[int], normalisation: str,
+                     border: str, outside: str) -> dict[str, Any]:
+    """DAI of (n, 3) world handles and targets, projected through one camera per view."""
 def scene_to_blender_splats(scene: Scene, *, position: Optional[np.ndarray] = None,
                             rotation: Optional[np.ndarray] = None, scale: Optional[np.ndarray] = None,
                             base: Optional[np.ndarray] = None, sh: Optional[np.ndarray] = None,

@@ -31,13 +31,34 @@ __all__ = ["deform", "Deformer", "load_recipe", "validate_recipe", "transform_sc
            "ArapSolver"]
 
 
-def _recipe_json(recipe, source="recipe"):
+def parse_recipe(recipe, source="recipe"):
+    """The engine's parsed recipe (``_core.Recipe``) of a recipe dict or a JSON file's path.
+
+    The recipe crosses into the engine once: :class:`Deformer` and :func:`deform` take the result as it
+    is, so a caller that checks a recipe early (the CLI) does not have it parsed again. A parsed recipe
+    is returned unchanged. Raises ValueError naming ``source`` (or the file) and the offending key.
+    """
+    if isinstance(recipe, core().Recipe):
+        return recipe
     if isinstance(recipe, (str, os.PathLike)):
-        recipe = load_recipe(recipe)
+        path = os.fspath(recipe)
+        return core().parse_recipe(_read_recipe_file(path), path)
     if not isinstance(recipe, dict):
         raise ValueError(f"{source}: expected a dict or a path to a JSON file, got {type(recipe).__name__}")
+    return core().parse_recipe(_json_text(recipe, source), source)
+
+
+def _read_recipe_file(path):
     try:
-        return json.dumps(recipe, allow_nan=False, default=_numpy_to_json)
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read recipe ({exc.strerror})") from None
+
+
+def _json_text(value, source):
+    try:
+        return json.dumps(value, allow_nan=False, default=_numpy_to_json)
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{source}: cannot be written as JSON ({exc})") from None
 
@@ -53,13 +74,7 @@ def _numpy_to_json(value):
 
 def load_recipe(path):
     """Reads a recipe JSON file, validates it and returns it with defaults filled in."""
-    path = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot read recipe ({exc.strerror})") from None
-    return json.loads(core().normalize_recipe(text, path))
+    return json.loads(parse_recipe(os.fspath(path)).to_json())
 
 
 def validate_recipe(recipe):
@@ -67,7 +82,7 @@ def validate_recipe(recipe):
 
     Raises ValueError naming the offending key, e.g. ``recipe.handles[1].radius: must be >= 0``.
     """
-    return json.loads(core().normalize_recipe(_recipe_json(recipe), "recipe"))
+    return json.loads(parse_recipe(recipe).to_json())
 
 
 class Deformer:
@@ -84,14 +99,12 @@ class Deformer:
 
     def __init__(self, scene, recipe, progress=None):
         self.scene = scene
-        self._native = core().Deformer(scene, _recipe_json(recipe), progress)
+        self._native = core().Deformer(scene, parse_recipe(recipe), progress)
         self.last_solve = None
 
     def solve(self, handles=None):
         """Solves for ``handles`` (a list of handle dicts; default the recipe's). Returns the solve's report."""
-        handles_json = None if handles is None else _recipe_json({"handles": list(handles)}, "handles")
-        if handles_json is not None:
-            handles_json = json.dumps(json.loads(handles_json)["handles"])
+        handles_json = None if handles is None else _json_text(list(handles), "handles")
         self.last_solve = json.loads(self._native.solve(handles_json))
         return self.last_solve
 

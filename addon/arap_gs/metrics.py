@@ -47,20 +47,6 @@ def ssim_backward(a, b):
     return core().ssim_backward(*_pair(a, b))
 
 
-def _world_points(points, name):
-    p = np.asarray(points, dtype=np.float64)
-    if p.ndim != 2 or p.shape[1] != 3:
-        raise ValueError(f"dai: with cameras, {name} must be an (n, 3) array of world points, got shape {p.shape}")
-    return p
-
-
-def _project(camera, points):
-    uvz = camera.project(points)
-    uv = uvz[:, :2].copy()
-    uv[~(uvz[:, 2] > 0)] = np.nan  # behind the camera: reported as outside
-    return uv
-
-
 def dai(
     originals,
     edited,
@@ -100,14 +86,10 @@ def dai(
     """
     originals = [as_float_image(a, f"originals[{i}]") for i, a in enumerate(originals)]
     edited = [as_float_image(a, f"edited[{i}]") for i, a in enumerate(edited)]
-    if cameras is not None:
-        if len(cameras) != len(originals):
-            raise ValueError(f"dai: {len(cameras)} cameras for {len(originals)} views")
-        h3, t3 = _world_points(handles, "handles"), _world_points(targets, "targets")
-        handles = [_project(c, h3) for c in cameras]
-        targets = [_project(c, t3) for c in cameras]
+    options = ([int(g) for g in gammas], str(normalisation), str(border), str(outside))
+    if cameras is not None:  # the engine projects the world points into every view
+        return core().dai_world_points(originals, edited, list(cameras), np.asarray(handles, dtype=np.float64),
+                                       np.asarray(targets, dtype=np.float64), *options)
     handles = [np.asarray(h, dtype=np.float64) for h in handles]
     targets = [np.asarray(t, dtype=np.float64) for t in targets]
-    return core().dai(
-        originals, edited, handles, targets, [int(g) for g in gammas], str(normalisation), str(border), str(outside)
-    )
+    return core().dai(originals, edited, handles, targets, *options)

@@ -7,8 +7,10 @@
 
 #include "bindings/bind.hpp"
 #include "bindings/numpy_views.hpp"
+#include "bindings/python_callback.hpp"
 #include "deform/arap_solver.hpp"
 #include "deform/deformer.hpp"
+#include "deform/node_graph.hpp"
 #include "deform/recipe.hpp"
 #include "deform/scene_transform.hpp"
 #include "deform/sh_rotation.hpp"
@@ -16,6 +18,8 @@
 namespace arapgs::py_bind {
 
 namespace {
+
+using namespace pybind11::literals;
 
 Vec3List to_vec3_list(const CArray<double>& a, const char* name) {
   check_shape(a, name, -1, 3);
@@ -41,20 +45,12 @@ py::array_t<double> from_matrices(const std::vector<Eigen::Matrix3d>& R) {
 
 ProgressCallback wrap_progress(py::object fn) {
   if (fn.is_none()) return {};
-  return [fn](const std::string& stage, double fraction) {
-    py::gil_scoped_acquire gil;
-    return py::bool_(fn(stage, fraction)).cast<bool>();
-  };
+  return [fn](const std::string& stage, double fraction) { return python_asks_to_stop(fn, stage, fraction); };
 }
 
 py::dict stats_to_dict(const ArapSolveStats& s) {
-  py::dict d;
-  d["initial_energy"] = s.initial_energy;
-  d["energy"] = s.energy;
-  d["iterations"] = s.iterations;
-  d["converged"] = s.converged;
-  d["seconds"] = s.seconds;
-  return d;
+  return py::dict("initial_energy"_a = s.initial_energy, "energy"_a = s.energy, "iterations"_a = s.iterations,
+                  "converged"_a = s.converged, "seconds"_a = s.seconds);
 }
 
 RotationFit rotation_fit_from(const std::string& s) {
@@ -96,16 +92,8 @@ void bind_arap_solver(py::module_& m) {
           py::arg("rest"), py::arg("k") = 32, py::arg("weights") = "gaussian")
       .def_property_readonly("node_count", &ArapSolver::node_count)
       .def_property_readonly("edges", [](const ArapSolver& s) {
-        const NodeGraph& g = s.graph();
-        std::vector<std::array<int, 2>> e;
-        std::vector<double> w;
-        for (int i = 0; i < g.node_count; ++i)
-          for (int k = g.offsets[i]; k < g.offsets[i + 1]; ++k)
-            if (g.neighbors[k] > i) {
-              e.push_back({i, g.neighbors[k]});
-              w.push_back(g.weights[k]);
-            }
-        return py::make_tuple(py::cast(e), py::cast(w));
+        const EdgeList list = undirected_edges(s.graph());
+        return py::make_tuple(py::cast(list.edges), py::cast(list.weights));
       }, "(edges as list of (i, j) with i < j, weights)")
       .def("set_fixed", [](ArapSolver& s, std::vector<int> nodes) {
              py::gil_scoped_release release;
@@ -136,15 +124,23 @@ void bind_arap_solver(py::module_& m) {
            py::arg("positions"), "E of given positions with optimal rotations");
 }
 
+// A recipe crosses into the engine once: parse_recipe turns its JSON into a Recipe, which the Deformer
+// takes as it is.
+void bind_recipe(py::module_& m) {
+  py::class_<EditRecipe>(m, "Recipe", "A parsed and validated edit recipe (see arap_gs.deformation).")
+      .def("to_json", &recipe_to_json, "The recipe with every field spelled out (rotations as quaternions).");
+  m.def("parse_recipe", &parse_recipe, py::arg("recipe_json"), py::arg("source") = "recipe",
+        "Parses and validates a recipe; an error starts with `source` and names the key.");
+}
+
 void bind_deformer(py::module_& m) {
   py::class_<Deformer>(m, "Deformer")
-      .def(py::init([](std::shared_ptr<GaussianScene> scene, const std::string& recipe_json, py::object progress) {
-             EditRecipe r = parse_recipe(recipe_json);
+      .def(py::init([](std::shared_ptr<GaussianScene> scene, EditRecipe recipe, py::object progress) {
              ProgressCallback cb = wrap_progress(progress);
              py::gil_scoped_release release;
-             return std::make_unique<Deformer>(scene, std::move(r), std::move(cb));
+             return std::make_unique<Deformer>(scene, std::move(recipe), std::move(cb));
            }),
-           py::arg("scene"), py::arg("recipe_json"), py::arg("progress") = py::none())
+           py::arg("scene"), py::arg("recipe"), py::arg("progress") = py::none())
       .def("solve",
            [](Deformer& d, py::object handles_json) {
              std::vector<Handle> hs = handles_json.is_none() ? d.recipe().handles
@@ -183,10 +179,8 @@ void bind_deformer(py::module_& m) {
 
 void bind_deform(py::module_& m) {
   bind_arap_solver(m);
+  bind_recipe(m);
   bind_deformer(m);
-  m.def("normalize_recipe", [](const std::string& json_text, const std::string& source) {
-    return recipe_to_json(parse_recipe(json_text, source));
-  }, py::arg("recipe_json"), py::arg("source") = "recipe", "Validates a recipe; returns it with every field spelled out.");
   m.def(
       "rotate_sh",
       [](CArray<float> coeffs, CArray<double> R) {
@@ -199,16 +193,11 @@ void bind_deform(py::module_& m) {
             !(per_row && R.shape(0) == n && R.shape(1) == 3 && R.shape(2) == 3))
           throw InputError("R: expected a (3,3) rotation or (N,3,3) rotations, got " + shape_string(R));
         py::array_t<float> out({n, w});
-        std::memcpy(out.mutable_data(), coeffs.data(), sizeof(float) * n * w);
-        float* o = out.mutable_data();
-        const double* r = R.data();
+        float* rows = out.mutable_data();
+        std::memcpy(rows, coeffs.data(), sizeof(float) * n * w);
         {
           py::gil_scoped_release release;
-#pragma omp parallel for schedule(static)
-          for (py::ssize_t i = 0; i < n; ++i) {
-            const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ri(r + (per_row ? 9 * i : 0));
-            rotate_sh(Ri, static_cast<int>(w / 3), o + i * w);
-          }
+          rotate_sh_rows(n, static_cast<int>(w / 3), R.data(), !per_row, rows);
         }
         return out;
       },

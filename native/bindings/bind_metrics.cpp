@@ -4,6 +4,7 @@
 
 #include "bindings/bind.hpp"
 #include "bindings/image_arrays.hpp"
+#include "camera/camera.hpp"
 #include "metrics/dai.hpp"
 #include "metrics/psnr.hpp"
 #include "metrics/ssim.hpp"
@@ -11,6 +12,8 @@
 namespace arapgs::py_bind {
 
 namespace {
+
+using namespace pybind11::literals;
 
 template <class E>
 E parse_option(const std::string& value, const char* name, std::initializer_list<std::pair<const char*, E>> choices) {
@@ -47,16 +50,16 @@ std::vector<Eigen::Vector2d> points2d(const py::array& any, const std::string& n
 py::dict dai_dict(const DaiResult& r, const std::vector<int>& gammas) {
   py::list skipped;
   for (const auto& s : r.skipped)
-    skipped.append(py::dict(py::arg("view") = s.view, py::arg("handle") = s.handle, py::arg("reason") = s.reason));
-  py::dict d;
-  d["dai"] = r.dai;
-  d["gammas"] = gammas;
-  d["per_gamma"] = r.per_gamma;
-  d["per_view"] = r.per_view;
-  d["handles_used"] = r.handles_used;
-  d["views_used"] = r.views_used;
-  d["skipped"] = skipped;
-  return d;
+    skipped.append(py::dict("view"_a = s.view, "handle"_a = s.handle, "reason"_a = s.reason));
+  return py::dict("dai"_a = r.dai, "gammas"_a = gammas, "per_gamma"_a = r.per_gamma, "per_view"_a = r.per_view,
+                  "handles_used"_a = r.handles_used, "views_used"_a = r.views_used, "skipped"_a = skipped);
+}
+
+std::vector<Image> images_from_arrays(const std::vector<py::array>& arrays, const std::string& name) {
+  std::vector<Image> images;
+  for (size_t v = 0; v < arrays.size(); ++v)
+    images.push_back(image_from_array(arrays[v], (name + "[" + std::to_string(v) + "]").c_str()));
+  return images;
 }
 
 py::dict dai_py(const std::vector<py::array>& originals, const std::vector<py::array>& edited,
@@ -68,15 +71,36 @@ py::dict dai_py(const std::vector<py::array>& originals, const std::vector<py::a
     throw InputError("dai: give one original render, edited render, handle list and target list per view (got " +
                      std::to_string(n) + ", " + std::to_string(edited.size()) + ", " + std::to_string(handles.size()) +
                      ", " + std::to_string(targets.size()) + ")");
-  std::vector<Image> a, b;
+  const std::vector<Image> a = images_from_arrays(originals, "originals"), b = images_from_arrays(edited, "edited");
   std::vector<DaiView> views(n);
   for (size_t v = 0; v < n; ++v) {
-    a.push_back(image_from_array(originals[v], ("originals[" + std::to_string(v) + "]").c_str()));
-    b.push_back(image_from_array(edited[v], ("edited[" + std::to_string(v) + "]").c_str()));
+    views[v].original = &a[v];
+    views[v].edited = &b[v];
     views[v].handles = points2d(handles[v], "handles[" + std::to_string(v) + "]");
     views[v].targets = points2d(targets[v], "targets[" + std::to_string(v) + "]");
   }
-  for (size_t v = 0; v < n; ++v) views[v].original = &a[v], views[v].edited = &b[v];
+  const DaiOptions o = dai_options(gammas, normalisation, border, outside);
+  return dai_dict(dai(views, o), o.gammas);
+}
+
+std::vector<Eigen::Vector3d> world_points(const CArray<double>& a, const char* name) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw InputError(std::string("dai: with cameras, ") + name + " must be an (n, 3) array of world points, got shape " +
+                     shape_string(a));
+  std::vector<Eigen::Vector3d> out(a.shape(0));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[i] = {a.at(i, 0), a.at(i, 1), a.at(i, 2)};
+  return out;
+}
+
+// DAI of world-space handles and targets, projected into every view by the engine.
+py::dict dai_world_points_py(const std::vector<py::array>& originals, const std::vector<py::array>& edited,
+                             const std::vector<Camera>& cameras, const CArray<double>& handles,
+                             const CArray<double>& targets, const std::vector<int>& gammas,
+                             const std::string& normalisation, const std::string& border, const std::string& outside) {
+  const std::vector<Eigen::Vector3d> handles_world = world_points(handles, "handles");
+  const std::vector<Eigen::Vector3d> targets_world = world_points(targets, "targets");
+  const std::vector<Image> a = images_from_arrays(originals, "originals"), b = images_from_arrays(edited, "edited");
+  const std::vector<DaiView> views = project_dai_views(cameras, a, b, handles_world, targets_world);
   const DaiOptions o = dai_options(gammas, normalisation, border, outside);
   return dai_dict(dai(views, o), o.gammas);
 }
@@ -155,6 +179,9 @@ void bind_metrics(py::module_& m) {
       py::arg("a"), py::arg("b"));
   m.def("dai", &dai_py, py::arg("originals"), py::arg("edited"), py::arg("handles"), py::arg("targets"),
         py::arg("gammas"), py::arg("normalisation"), py::arg("border"), py::arg("outside"));
+  m.def("dai_world_points", &dai_world_points_py, py::arg("originals"), py::arg("edited"), py::arg("cameras"),
+        py::arg("handles"), py::arg("targets"), py::arg("gammas"), py::arg("normalisation"), py::arg("border"),
+        py::arg("outside"), "DAI of (n, 3) world handles and targets, projected through one camera per view.");
 }
 
 }  // namespace arapgs::py_bind

@@ -15,6 +15,7 @@ namespace arapgs::py_bind {
 
 namespace {
 
+using namespace pybind11::literals;
 using Scene = GaussianScene;
 
 void check_image_shape(const py::array& a, const char* name, py::ssize_t h, py::ssize_t w, py::ssize_t c) {
@@ -45,6 +46,42 @@ py::array_t<float> output_array(const py::object& out, const char* key, std::vec
   }
   return py::array_t<float>(a);
 }
+
+// The stages RenderStats times, each with its wall-clock and its CPU seconds.
+struct StageTimes {
+  const char* name;
+  double RenderStats::*wall;
+  double RenderStats::*cpu;
+};
+constexpr StageTimes kStageTimes[] = {
+    {"project", &RenderStats::project_s, &RenderStats::project_cpu_s},
+    {"bin", &RenderStats::bin_s, &RenderStats::bin_cpu_s},
+    {"blend", &RenderStats::blend_s, &RenderStats::blend_cpu_s},
+    {"blend_backward", &RenderStats::blend_backward_s, &RenderStats::blend_backward_cpu_s},
+    {"project_backward", &RenderStats::project_backward_s, &RenderStats::project_backward_cpu_s},
+};
+
+// {stage: seconds} of one clock (`which`: &StageTimes::wall or &StageTimes::cpu).
+py::dict stage_seconds(const RenderStats& stats, double RenderStats::*StageTimes::*which) {
+  py::dict d;
+  for (const StageTimes& stage : kStageTimes) d[stage.name] = stats.*(stage.*which);
+  return d;
+}
+
+// The arrays a call writes: each is out[key] when `out` is given (see output_array), else a new array,
+// and is returned under its key in `taken`, in the order taken.
+struct OutputArrays {
+  py::object out;
+  py::dict taken;
+
+  explicit OutputArrays(py::object out_arrays) : out(std::move(out_arrays)) {}
+
+  float* take(const char* key, std::vector<py::ssize_t> shape) {
+    py::array_t<float> a = output_array(out, key, std::move(shape));
+    taken[key] = a;
+    return a.mutable_data();
+  }
+};
 
 // Holds the workspace while a call computes (with the GIL released): a second thread using the same
 // Renderer gets an error instead of a corrupted workspace.
@@ -82,15 +119,9 @@ struct PyRenderer {
     if (subset_rows) check_shape(*subset_rows, "subset", -1, 0);
     const PixelRect r = render_rect(camera, o);
     const py::ssize_t h = r.height(), w = r.width();
-    py::array_t<float> rgb = output_array(out_arrays, "rgb", {h, w, 3});
-    py::array_t<float> alpha = output_array(out_arrays, "alpha", {h, w});
-    py::object depth_out = py::none();
-    RenderTargets out{rgb.mutable_data(), alpha.mutable_data(), nullptr};
-    if (depth) {
-      py::array_t<float> d = output_array(out_arrays, "depth", {h, w});
-      out.depth = d.mutable_data();
-      depth_out = d;
-    }
+    OutputArrays arrays(out_arrays);
+    RenderTargets out{arrays.take("rgb", {h, w, 3}), arrays.take("alpha", {h, w}),
+                      depth ? arrays.take("depth", {h, w}) : nullptr};
     SplatSource src = subset_rows ? splat_source(*s, subset_rows->data(), subset_rows->shape(0)) : splat_source(*s);
     {
       py::gil_scoped_release release;
@@ -100,11 +131,7 @@ struct PyRenderer {
     subset = subset_rows ? *subset_rows : CArray<int64_t>();
     source = src;
     rect = r;
-    py::dict result;
-    result["rgb"] = rgb;
-    result["alpha"] = alpha;
-    if (depth) result["depth"] = depth_out;
-    return result;
+    return arrays.taken;
   }
 
   py::dict backward(CArray<float> v_rgb, std::optional<CArray<float>> v_alpha, py::object out_arrays) {
@@ -113,52 +140,24 @@ struct PyRenderer {
     check_image_shape(v_rgb, "v_rgb", rect.height(), rect.width(), 3);
     if (v_alpha) check_image_shape(*v_alpha, "v_alpha", rect.height(), rect.width(), 0);
     const py::ssize_t n = source.count, m = 3 * source.rest_per_channel();
-    py::array_t<float> means = output_array(out_arrays, "means", {n, 3});
-    py::array_t<float> log_scales = output_array(out_arrays, "log_scales", {n, 3});
-    py::array_t<float> rotations = output_array(out_arrays, "rotations", {n, 4});
-    py::array_t<float> opacity = output_array(out_arrays, "opacity", {n});
-    py::array_t<float> f_dc = output_array(out_arrays, "f_dc", {n, 3});
-    py::array_t<float> f_rest = output_array(out_arrays, "f_rest", {n, m});
-    SplatGradients g{means.mutable_data(), log_scales.mutable_data(), rotations.mutable_data(),
-                     opacity.mutable_data(), f_dc.mutable_data(), f_rest.mutable_data()};
+    OutputArrays arrays(out_arrays);
+    SplatGradients g{arrays.take("means", {n, 3}),   arrays.take("log_scales", {n, 3}), arrays.take("rotations", {n, 4}),
+                     arrays.take("opacity", {n}),    arrays.take("f_dc", {n, 3}),       arrays.take("f_rest", {n, m})};
     const float* va = v_alpha ? v_alpha->data() : nullptr;
     {
       py::gil_scoped_release release;
       render_backward(ws, v_rgb.data(), va, &g, 1);
     }
-    py::dict d;
-    d["means"] = means;
-    d["log_scales"] = log_scales;
-    d["rotations"] = rotations;
-    d["opacity"] = opacity;
-    d["f_dc"] = f_dc;
-    d["f_rest"] = f_rest;
-    return d;
+    return arrays.taken;
   }
 
   py::dict stats() const {
-    py::dict d;
-    d["gaussians"] = ws.stats.gaussians;
-    d["visible"] = ws.stats.visible;
-    d["tile_entries"] = ws.stats.tile_entries;
-    d["evaluations"] = ws.stats.evaluations;
-    d["tile_evaluations"] = ws.stats.tile_evaluations;
-    d["backward_evaluations"] = ws.stats.backward_evaluations;
-    d["threads"] = ws.threads;
-    py::dict t;
-    t["project"] = ws.stats.project_s;
-    t["bin"] = ws.stats.bin_s;
-    t["blend"] = ws.stats.blend_s;
-    t["blend_backward"] = ws.stats.blend_backward_s;
-    t["project_backward"] = ws.stats.project_backward_s;
-    d["seconds"] = t;
-    py::dict c;
-    c["project"] = ws.stats.project_cpu_s;
-    c["bin"] = ws.stats.bin_cpu_s;
-    c["blend"] = ws.stats.blend_cpu_s;
-    c["blend_backward"] = ws.stats.blend_backward_cpu_s;
-    c["project_backward"] = ws.stats.project_backward_cpu_s;
-    d["cpu_seconds"] = c;
+    const RenderStats& st = ws.stats;
+    py::dict d("gaussians"_a = st.gaussians, "visible"_a = st.visible, "tile_entries"_a = st.tile_entries,
+               "evaluations"_a = st.evaluations, "tile_evaluations"_a = st.tile_evaluations,
+               "backward_evaluations"_a = st.backward_evaluations, "threads"_a = ws.threads);
+    d["seconds"] = stage_seconds(st, &StageTimes::wall);
+    d["cpu_seconds"] = stage_seconds(st, &StageTimes::cpu);
     return d;
   }
 };

@@ -15,30 +15,27 @@ namespace {
 
 using Scene = GaussianScene;
 
-// Exposes one float attribute as a (N, width) view, with a copying setter.
-template <Array<float> Scene::*Member>
-void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* name, int width_kind,
+// Exposes one float attribute as a numpy view that keeps the scene alive, with a copying setter:
+// opacity as (N,), every other attribute as (N, width) with the PLY schema's width (f_rest: 3M, which
+// is 0 for SH degree 0); normals are None when the scene has none.
+void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* name, Attribute attribute,
                    const char* doc) {
-  // width_kind: >0 fixed width, 0 scalar per Gaussian, -1 f_rest (3*M)
-  auto width_of = [width_kind](const Scene& s) -> py::ssize_t {
-    if (width_kind == -1) return 3 * s.sh_rest_per_channel();
-    return width_kind;
-  };
+  const bool one_per_gaussian = attribute == Attribute::Opacity;
+  const bool optional = attribute == Attribute::Normals;
   cls.def_property(
       name,
-      [width_of, width_kind](py::object self) -> py::object {
+      [attribute, one_per_gaussian, optional](py::object self) -> py::object {
         Scene& s = self.cast<Scene&>();
-        Array<float>& a = s.*Member;
-        if (Member == &Scene::normals && !s.has_normals) return py::none();
-        const py::ssize_t w = width_of(s);
-        if (width_kind == 0) return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count)});
-        return view<float>(self, a.data(), {static_cast<py::ssize_t>(s.count), w});
+        if (optional && !s.has_normals) return py::none();
+        const py::ssize_t n = s.count;
+        float* data = attribute_data(s, attribute);
+        if (one_per_gaussian) return view<float>(self, data, {n});
+        return view<float>(self, data, {n, attribute_width(s, attribute)});
       },
-      [width_of, width_kind, name](Scene& s, CArray<float> values) {
-        if (Member == &Scene::normals && !s.has_normals)
-          throw InputError(std::string(name) + ": this scene has no normals");
-        const py::ssize_t w = width_of(s);
-        if (width_kind == 0) {
+      [attribute, one_per_gaussian, optional, name](Scene& s, CArray<float> values) {
+        if (optional && !s.has_normals) throw InputError(std::string(name) + ": this scene has no normals");
+        const py::ssize_t w = attribute_width(s, attribute);
+        if (one_per_gaussian) {
           check_shape(values, name, s.count, 0);
         } else if (w == 0) {  // f_rest of an SH-degree-0 scene: (N, 0)
           if (!(values.ndim() == 2 && values.shape(0) == s.count && values.shape(1) == 0))
@@ -47,7 +44,7 @@ void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* n
         } else {
           check_shape(values, name, s.count, w);
         }
-        std::memcpy((s.*Member).data(), values.data(), sizeof(float) * (s.*Member).size());
+        std::memcpy(attribute_data(s, attribute), values.data(), sizeof(float) * size_t(s.count) * size_t(w));
       },
       doc);
 }
@@ -180,14 +177,13 @@ void bind_scene(py::module_& m) {
   cls.def_property_readonly("sh_degree", [](const Scene& s) { return s.sh_degree; });
   cls.def_property_readonly("has_normals", [](const Scene& s) { return s.has_normals; });
   cls.def_property_readonly("memory_bytes", &Scene::memory_bytes);
-  def_attribute<&Scene::means>(cls, "means", 3, "(N,3) float32 centres, world frame of the file.");
-  def_attribute<&Scene::normals>(cls, "normals", 3, "(N,3) float32 normals, or None.");
-  def_attribute<&Scene::f_dc>(cls, "f_dc", 3, "(N,3) float32 SH band 0 (RGB).");
-  def_attribute<&Scene::f_rest>(cls, "f_rest", -1,
-                                "(N,3M) float32 SH bands 1..deg, channel-major: [:, c*M + k].");
-  def_attribute<&Scene::opacity>(cls, "opacity", 0, "(N,) float32 opacity logits.");
-  def_attribute<&Scene::log_scales>(cls, "log_scales", 3, "(N,3) float32 log standard deviations.");
-  def_attribute<&Scene::rotations>(cls, "rotations", 4, "(N,4) float32 quaternions w,x,y,z (as stored).");
+  def_attribute(cls, "means", Attribute::Means, "(N,3) float32 centres, world frame of the file.");
+  def_attribute(cls, "normals", Attribute::Normals, "(N,3) float32 normals, or None.");
+  def_attribute(cls, "f_dc", Attribute::FDc, "(N,3) float32 SH band 0 (RGB).");
+  def_attribute(cls, "f_rest", Attribute::FRest, "(N,3M) float32 SH bands 1..deg, channel-major: [:, c*M + k].");
+  def_attribute(cls, "opacity", Attribute::Opacity, "(N,) float32 opacity logits.");
+  def_attribute(cls, "log_scales", Attribute::LogScales, "(N,3) float32 log standard deviations.");
+  def_attribute(cls, "rotations", Attribute::Rotations, "(N,4) float32 quaternions w,x,y,z (as stored).");
   bind_extras(cls);
   bind_source_layout(cls);
   cls.def("copy", [](const Scene& s) { return std::make_shared<Scene>(s); }, "A deep copy.");

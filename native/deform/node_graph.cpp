@@ -102,6 +102,17 @@ NodeGraph graph_from_edges(int n, const std::vector<std::array<int, 2>>& edges,
   return g;
 }
 
+EdgeList undirected_edges(const NodeGraph& g) {
+  EdgeList list;
+  for (int i = 0; i < g.node_count; ++i)
+    for (int k = g.offsets[i]; k < g.offsets[i + 1]; ++k)
+      if (g.neighbors[k] > i) {
+        list.edges.push_back({i, g.neighbors[k]});
+        list.weights.push_back(g.weights[k]);
+      }
+  return list;
+}
+
 GraphComponents connected_components(const NodeGraph& g) {
   GraphComponents c;
   c.label.assign(static_cast<size_t>(g.node_count), -1);

@@ -33,6 +33,15 @@ NodeGraph build_knn_graph(const Vec3List& positions, int k, EdgeWeights weights)
 NodeGraph graph_from_edges(int node_count, const std::vector<std::array<int, 2>>& edges,
                            const std::vector<double>& weights);
 
+// Each undirected edge of a graph once, as (i, j) with i < j in the order of the CSR rows, with its
+// weight: what graph_from_edges would rebuild the graph from.
+struct EdgeList {
+  std::vector<std::array<int, 2>> edges;
+  std::vector<double> weights;
+};
+
+EdgeList undirected_edges(const NodeGraph& graph);
+
 struct GraphComponents {
   int count = 0;
   std::vector<int> label;  // per node, 0..count-1, numbered by first node

@@ -5,36 +5,15 @@
 #include <array>
 #include <cmath>
 
+#include "core/sh_basis.hpp"
+
 namespace arapgs {
 
 namespace {
 
-constexpr double C1 = 0.4886025119029199;
-constexpr double C2[5] = {1.0925484305920792, -1.0925484305920792, 0.31539156525252005, -1.0925484305920792,
-                          0.5462742152960396};
-constexpr double C3[7] = {-0.5900435899266435, 2.890611442640554, -0.4570457994644658, 0.3731763325901154,
-                          -0.4570457994644658, 1.445305721320277, -0.5900435899266435};
-
-void band2(const Eigen::Vector3d& d, double* y) {
-  const double x = d.x(), yy = d.y(), z = d.z();
-  y[0] = C2[0] * x * yy;
-  y[1] = C2[1] * yy * z;
-  y[2] = C2[2] * (2 * z * z - x * x - yy * yy);
-  y[3] = C2[3] * x * z;
-  y[4] = C2[4] * (x * x - yy * yy);
-}
-
-void band3(const Eigen::Vector3d& d, double* y) {
-  const double x = d.x(), yy = d.y(), z = d.z();
-  const double xx = x * x, y2 = yy * yy, zz = z * z;
-  y[0] = C3[0] * yy * (3 * xx - y2);
-  y[1] = C3[1] * x * yy * z;
-  y[2] = C3[2] * yy * (4 * zz - xx - y2);
-  y[3] = C3[3] * z * (2 * zz - 3 * xx - 3 * y2);
-  y[4] = C3[4] * x * (4 * zz - xx - y2);
-  y[5] = C3[5] * z * (xx - y2);
-  y[6] = C3[6] * x * (xx - 3 * y2);
-}
+// The bands the samplers evaluate, at one direction each.
+void band2(const Eigen::Vector3d& d, double* y) { sh::band2(sh::Direction(d), y); }
+void band3(const Eigen::Vector3d& d, double* y) { sh::band3(sh::Direction(d), y); }
 
 // Fixed sample directions per band and the inverse of their basis matrix.
 template <int N>
@@ -123,14 +102,6 @@ void rotate_band(const BandSampler<N>& smp, Basis basis, const Eigen::Matrix3d& 
 
 }  // namespace
 
-void sh_basis_rest(const Eigen::Vector3d& d, double out[15]) {
-  out[0] = -C1 * d.y();
-  out[1] = C1 * d.z();
-  out[2] = -C1 * d.x();
-  band2(d, out + 3);
-  band3(d, out + 8);
-}
-
 void rotate_sh(const Eigen::Matrix3d& R, int per_channel, float* coeffs) {
   if (per_channel <= 0) return;
   // Band 1: the basis is (-y, z, -x) up to C1, i.e. s = P v with P a signed permutation.
@@ -147,6 +118,15 @@ void rotate_sh(const Eigen::Matrix3d& R, int per_channel, float* coeffs) {
   }
   if (per_channel >= 8) rotate_band<5>(sampler2(), band2, R, per_channel, 3, coeffs);
   if (per_channel >= 15) rotate_band<7>(sampler3(), band3, R, per_channel, 8, coeffs);
+}
+
+void rotate_sh_rows(int64_t count, int per_channel, const double* rotations, bool one_rotation, float* coeffs) {
+  const int64_t width = 3 * int64_t(per_channel);
+#pragma omp parallel for schedule(static)
+  for (int64_t i = 0; i < count; ++i) {
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(rotations + (one_rotation ? 0 : 9 * i));
+    rotate_sh(R, per_channel, coeffs + i * width);
+  }
 }
 
 }  // namespace arapgs

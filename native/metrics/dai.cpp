@@ -224,9 +224,12 @@ std::vector<DaiView> project_dai_views(const std::vector<Camera>& cameras, const
                                        const std::vector<Image>& edited,
                                        const std::vector<Eigen::Vector3d>& handles_world,
                                        const std::vector<Eigen::Vector3d>& targets_world) {
-  if (cameras.size() != originals.size() || cameras.size() != edited.size())
-    throw InputError("dai: " + std::to_string(cameras.size()) + " cameras, " + std::to_string(originals.size()) +
-                     " original and " + std::to_string(edited.size()) + " edited renders: give one of each per view");
+  if (cameras.size() != originals.size())
+    throw InputError("dai: " + std::to_string(cameras.size()) + " cameras for " + std::to_string(originals.size()) +
+                     " views");
+  if (edited.size() != originals.size())
+    throw InputError("dai: " + std::to_string(originals.size()) + " original and " + std::to_string(edited.size()) +
+                     " edited renders: give one of each per view");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Behind the camera (z <= 0): reported as outside, for an orthographic camera too (it is placed
   // behind what it sees, as for rendering).

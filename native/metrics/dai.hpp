@@ -74,7 +74,10 @@ struct DaiResult {
 DaiResult dai(const std::vector<DaiView>& views, const DaiOptions& options = {});
 
 // Projects world-space handles and targets (the same for every view) through
-// each view's camera: p from `handles_world`, q from `targets_world`.
+// each view's camera, pinhole or orthographic: p from `handles_world`, q from
+// `targets_world`. A point with camera depth z <= 0 gets NaN coordinates, which
+// dai() reports as not in front of the camera. One camera, original and edited
+// render per view (InputError otherwise).
 std::vector<DaiView> project_dai_views(const std::vector<Camera>& cameras, const std::vector<Image>& originals,
                                        const std::vector<Image>& edited,
                                        const std::vector<Eigen::Vector3d>& handles_world,

@@ -9,7 +9,7 @@
 
 #include "camera/camera.hpp"
 #include "core/image.hpp"
-#include "refine/image_prior.hpp"
+#include "refine/priors/image_prior.hpp"
 #include "refine/view_mask.hpp"
 #include "render/render_options.hpp"
 #include "render/render_workspace.hpp"

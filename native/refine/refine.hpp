@@ -10,7 +10,7 @@
 #include "core/gaussian_scene.hpp"
 #include "core/image.hpp"
 #include "refine/dataset_update.hpp"
-#include "refine/image_prior.hpp"
+#include "refine/priors/image_prior.hpp"
 #include "refine/refine_settings.hpp"
 
 namespace arapgs {

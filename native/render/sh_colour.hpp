@@ -1,7 +1,7 @@
 // View-dependent colour from spherical harmonics, degree 0..3, and its derivatives.
 //
 // Basis order and signs are those of the standard 3DGS renderer (docs/conventions.md): basis[0] = C0,
-// basis[1..3] = -C1 y, C1 z, -C1 x, then bands 2 and 3. The colour of channel c is
+// basis[1..3] = -C1 y, C1 z, -C1 x, then bands 2 and 3 (core/sh_basis.hpp). The colour of channel c is
 //   sum_k basis_k(d) coef(c, k) + 0.5, clamped at 0,
 // with d the unit direction from the camera centre to the Gaussian, coef(c, 0) = f_dc[c] and
 // coef(c, k) = f_rest[c*M + k - 1] (channel-major, M coefficients per channel beyond band 0).

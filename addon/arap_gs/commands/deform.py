@@ -20,7 +20,7 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..deformation import Deformer, load_recipe
+    from ..deformation import Deformer, parse_recipe
     from ..scene import load_ply, save_ply
 
     check_output_path(args.output, args.scene, args.recipe)
@@ -28,7 +28,7 @@ def run(args):
         check_output_path(args.report, args.scene, args.recipe, args.output)
     progress = StageProgress(args.quiet)
     t0 = time.perf_counter()
-    recipe = load_recipe(args.recipe)
+    recipe = parse_recipe(args.recipe)  # checked before the scene is loaded; the Deformer takes it as it is
     progress.message(f"loading {args.scene}")
     scene, read = load_ply(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
     t_load = time.perf_counter() - t0

@@ -13,16 +13,12 @@ namespace py = pybind11;
 
 namespace {
 
+using namespace pybind11::literals;
+
 py::dict info_dict(const arapgs::ImageFileInfo& i) {
-  py::dict d;
-  d["width"] = i.width;
-  d["height"] = i.height;
-  d["channels"] = i.channels;
-  d["bits_per_sample"] = i.bits_per_sample;
-  d["is_float"] = i.is_float;
-  d["has_alpha"] = i.has_alpha;
-  d["format"] = i.format;
-  return d;
+  return py::dict("width"_a = i.width, "height"_a = i.height, "channels"_a = i.channels,
+                  "bits_per_sample"_a = i.bits_per_sample, "is_float"_a = i.is_float, "has_alpha"_a = i.has_alpha,
+                  "format"_a = i.format);
 }
 
 }  // namespace

@@ -2,36 +2,20 @@
 // pipeline the TensorFlow.js cross-check compares against.
 #include <pybind11/stl.h>
 
-#include <cstring>
-
+#include "bindings/image_arrays.hpp"
 #include "core/errors.hpp"
 #include "refine/bindings/bind_refine.hpp"
-#include "refine/esrgan_prior.hpp"
-#include "refine/make_prior.hpp"
+#include "refine/priors/esrgan_prior.hpp"
+#include "refine/priors/make_prior.hpp"
 
 namespace arapgs::py_bind {
-
-Image image_from_array(const py::array& in, const char* what) {
-  auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(in);
-  if (!a || a.ndim() != 3 || a.shape(0) < 1 || a.shape(1) < 1 || a.shape(2) < 1)
-    throw InputError(std::string(what) + ": expected an (H, W, C) float image");
-  Image img(int(a.shape(1)), int(a.shape(0)), int(a.shape(2)));
-  std::memcpy(img.data.data(), a.data(), sizeof(float) * img.data.size());
-  return img;
-}
-
-py::array_t<float> array_from_image(const Image& img) {
-  py::array_t<float> a({py::ssize_t(img.height), py::ssize_t(img.width), py::ssize_t(img.channels)});
-  std::memcpy(a.mutable_data(), img.data.data(), sizeof(float) * img.data.size());
-  return a;
-}
 
 namespace {
 
 std::vector<py::array_t<float>> enhance(const ImagePrior& prior, const std::vector<py::array>& arrays) {
   std::vector<Image> images;
   for (const auto& a : arrays) {
-    images.push_back(image_from_array(a, "images"));
+    images.push_back(image_from_hwc_array(a, "images"));
     if (images.back().channels != 3) throw InputError("images: expected RGB (H, W, 3) images");
   }
   std::vector<Image> out;
@@ -60,7 +44,7 @@ void bind_priors(py::module_& m) {
   m.def(
       "esrgan_upscale_255",
       [](const std::string& model_json, const py::array& pixels, bool raw, float value_top) {
-        Image in = image_from_array(pixels, "pixels");
+        Image in = image_from_hwc_array(pixels, "pixels");
         Image out;
         {
           py::gil_scoped_release release;

@@ -4,10 +4,12 @@
 
 #include <cstring>
 
+#include "bindings/image_arrays.hpp"
 #include "camera/camera.hpp"
 #include "core/errors.hpp"
 #include "core/gaussian_scene.hpp"
 #include "refine/bindings/bind_refine.hpp"
+#include "refine/bindings/mask_arrays.hpp"
 #include "refine/dataset_update.hpp"
 #include "refine/refine_probes.hpp"
 #include "refine/supervision_merge.hpp"
@@ -16,27 +18,6 @@
 namespace arapgs::py_bind {
 
 namespace {
-
-Mask mask_from_array(const py::array& in, const char* what) {
-  auto a = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(in);
-  if (!a || a.ndim() != 2) throw InputError(std::string(what) + ": expected an (H, W) mask");
-  Mask m;
-  m.height = int(a.shape(0));
-  m.width = int(a.shape(1));
-  m.data.resize(size_t(m.width) * m.height);
-  for (size_t i = 0; i < m.data.size(); ++i) m.data[i] = a.data()[i] != 0;
-  return m;
-}
-
-py::array_t<bool> array_from_mask(const Mask& m) {
-  py::array_t<bool> a({py::ssize_t(m.height), py::ssize_t(m.width)});
-  std::memcpy(a.mutable_data(), m.data.data(), m.data.size());
-  return a;
-}
-
-py::tuple rect_tuple(const PixelRect& r) { return py::make_tuple(r.x0, r.y0, r.x1, r.y1); }
-
-PixelRect rect_from(const std::array<int, 4>& r) { return PixelRect{r[0], r[1], r[2], r[3]}; }
 
 py::dict gradients_dict(const AttributeGradients& g, py::ssize_t n) {
   auto arr = [n](const std::vector<float>& v) {
@@ -83,8 +64,8 @@ void bind_merge(py::module_& m) {
       "merge_supervision",
       [](const py::array& supervision, const py::array& gt, const py::array& mask, const py::array& sr, int sr_x0,
          int sr_y0, const std::array<int, 4>& rect) {
-        Image sup = image_from_array(supervision, "supervision");
-        const Image g = image_from_array(gt, "gt"), s = image_from_array(sr, "sr");
+        Image sup = image_from_hwc_array(supervision, "supervision");
+        const Image g = image_from_hwc_array(gt, "gt"), s = image_from_hwc_array(sr, "sr");
         const Mask mk = mask_from_array(mask, "mask");
         const PixelRect r = rect_from(rect);
         if (g.width != sup.width || g.height != sup.height || mk.width != sup.width || mk.height != sup.height)
@@ -115,7 +96,7 @@ void bind_losses(py::module_& m) {
   m.def(
       "ssim",
       [](const py::array& a, const py::array& b) {
-        const Image x = image_from_array(a, "a"), y = image_from_array(b, "b");
+        const Image x = image_from_hwc_array(a, "a"), y = image_from_hwc_array(b, "b");
         py::gil_scoped_release release;
         return ssim_value(x, y);
       },
@@ -123,7 +104,7 @@ void bind_losses(py::module_& m) {
   m.def(
       "photometric_loss",
       [](const py::array& render, const py::array& target, double lambda_dssim) {
-        const Image r = image_from_array(render, "render"), t = image_from_array(target, "target");
+        const Image r = image_from_hwc_array(render, "render"), t = image_from_hwc_array(target, "target");
         Image grad;
         double loss = 0;
         {
@@ -140,7 +121,7 @@ void bind_losses(py::module_& m) {
         RenderOptions o;
         for (int c = 0; c < 3; ++c) o.background[c] = background[c];
         if (rect) o.use_rect = true, o.rect = rect_from(*rect);
-        const Image t = image_from_array(target, "target");
+        const Image t = image_from_hwc_array(target, "target");
         AttributeGradients g;
         double loss = 0;
         {

@@ -2,111 +2,119 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "bindings/image_arrays.hpp"
+#include "bindings/python_callback.hpp"
 #include "camera/camera.hpp"
 #include "core/errors.hpp"
 #include "core/gaussian_scene.hpp"
 #include "refine/bindings/bind_refine.hpp"
+#include "refine/bindings/mask_arrays.hpp"
 #include "refine/refine.hpp"
 
 namespace arapgs::py_bind {
 
 namespace {
 
+using namespace pybind11::literals;
+
+// prior_resolution: "full" or "reduced" in Python, RefineSettings::prior_full_resolution in the engine.
+struct PriorResolution {
+  bool& full;
+};
+
+// Every setting a dict may give, by its key, with the field it sets: the one place a key is spelled on
+// this side. `visit(key, field)` is called once per setting.
+template <class Visit>
+void visit_settings(RefineSettings& s, Visit&& visit) {
+  visit("iterations", s.iterations);
+  visit("update_every", s.update_every);
+  visit("views_per_update", s.views_per_update);
+  visit("initial_update", s.initial_update);
+  visit("move_threshold", s.move_threshold);
+  visit("mask_alpha", s.mask_alpha);
+  visit("mask_dilation", s.mask_dilation);
+  visit("context", s.context);
+  visit("prior_resolution", PriorResolution{s.prior_full_resolution});
+  visit("lambda_dssim", s.lambda_dssim);
+  visit("lr_position_init", s.lr_position_init);
+  visit("lr_position_final", s.lr_position_final);
+  visit("lr_f_dc", s.lr_f_dc);
+  visit("lr_f_rest", s.lr_f_rest);
+  visit("lr_opacity", s.lr_opacity);
+  visit("lr_scaling", s.lr_scaling);
+  visit("lr_rotation", s.lr_rotation);
+  visit("scene_extent", s.scene_extent);
+  visit("seed", s.seed);
+  visit("eval_every", s.eval_every);
+  visit("threads", s.threads);
+  visit("background", s.background);
+}
+
+// A setting's value converted to its field's type (pybind11's conversions; a failing one raises).
 template <class T>
-void take(const py::dict& d, const char* key, T& field) {
-  if (d.contains(key)) field = d[key].cast<T>();
+void set_setting(T& field, const py::object& value) {
+  field = value.cast<T>();
+}
+
+void set_setting(PriorResolution field, const py::object& value) {
+  const std::string mode = py::str(value);
+  if (mode != "full" && mode != "reduced")
+    throw InputError("prior_resolution: must be 'full' or 'reduced', got '" + mode + "'");
+  field.full = mode == "full";
+}
+
+void set_setting(float (&field)[3], const py::object& value) {
+  const auto rgb = value.cast<std::array<float, 3>>();
+  std::copy(rgb.begin(), rgb.end(), field);
+}
+
+void check_setting_names(const py::dict& d) {
+  RefineSettings unused;
+  std::vector<std::string> known;
+  visit_settings(unused, [&](const char* key, auto&&) { known.push_back(key); });
+  for (auto item : d) {
+    const std::string key = py::str(item.first);
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw InputError("settings: unknown setting '" + key + "'");
+  }
 }
 
 RefineSettings settings_from_dict(const py::dict& d) {
-  static const char* known[] = {"iterations", "update_every", "views_per_update", "initial_update", "move_threshold",
-                                "mask_alpha", "mask_dilation", "context", "prior_resolution", "lambda_dssim", "lr_position_init",
-                                "lr_position_final", "lr_f_dc", "lr_f_rest", "lr_opacity", "lr_scaling",
-                                "lr_rotation", "scene_extent", "seed", "background", "eval_every", "threads"};
-  for (auto item : d) {
-    const std::string key = py::str(item.first);
-    if (std::find_if(std::begin(known), std::end(known), [&](const char* k) { return key == k; }) == std::end(known))
-      throw InputError("settings: unknown setting '" + key + "'");
-  }
+  check_setting_names(d);
   RefineSettings s;
-  take(d, "iterations", s.iterations);
-  take(d, "update_every", s.update_every);
-  take(d, "views_per_update", s.views_per_update);
-  take(d, "initial_update", s.initial_update);
-  take(d, "move_threshold", s.move_threshold);
-  take(d, "mask_alpha", s.mask_alpha);
-  take(d, "mask_dilation", s.mask_dilation);
-  take(d, "context", s.context);
-  if (d.contains("prior_resolution")) {
-    const std::string mode = py::str(d["prior_resolution"]);
-    if (mode != "full" && mode != "reduced")
-      throw InputError("prior_resolution: must be 'full' or 'reduced', got '" + mode + "'");
-    s.prior_full_resolution = mode == "full";
-  }
-  take(d, "lambda_dssim", s.lambda_dssim);
-  take(d, "lr_position_init", s.lr_position_init);
-  take(d, "lr_position_final", s.lr_position_final);
-  take(d, "lr_f_dc", s.lr_f_dc);
-  take(d, "lr_f_rest", s.lr_f_rest);
-  take(d, "lr_opacity", s.lr_opacity);
-  take(d, "lr_scaling", s.lr_scaling);
-  take(d, "lr_rotation", s.lr_rotation);
-  take(d, "scene_extent", s.scene_extent);
-  take(d, "seed", s.seed);
-  take(d, "eval_every", s.eval_every);
-  take(d, "threads", s.threads);
-  if (d.contains("background")) {
-    const auto bg = d["background"].cast<std::array<float, 3>>();
-    for (int c = 0; c < 3; ++c) s.background[c] = bg[c];
-  }
+  visit_settings(s, [&](const char* key, auto&& field) {
+    if (d.contains(key)) set_setting(field, d[key]);
+  });
   return s;
 }
 
 py::object finite_or_none(double v) { return std::isnan(v) ? py::object(py::none()) : py::object(py::float_(v)); }
 
 py::dict report_to_dict(const RefineReport& r) {
-  py::dict d;
-  d["prior"] = r.prior;
-  d["iterations_planned"] = r.iterations_planned;
-  d["iterations_run"] = r.iterations_run;
-  d["cancelled"] = r.cancelled;
-  d["gaussians"] = r.gaussians;
-  d["optimised_gaussians"] = r.optimised_gaussians;
-  d["move_threshold"] = r.move_threshold;
-  d["scene_extent"] = r.scene_extent;
-  d["views"] = r.views;
-  d["views_used"] = r.views_used;
-  d["mask_dilation"] = r.mask_dilation;
-  d["threads"] = r.threads;
-  d["updates"] = r.updates;
-  d["loss"] = r.loss;
-  py::list evals;
-  for (const auto& e : r.evaluations) {
-    py::dict x;
-    x["iteration"] = e.iteration;
-    x["psnr_masked"] = finite_or_none(e.psnr_masked);
-    x["psnr_unmasked"] = finite_or_none(e.psnr_unmasked);
-    evals.append(x);
-  }
-  d["evaluations"] = evals;
-  d["seconds"] = r.seconds;
-  return d;
+  py::list evaluations;
+  for (const auto& e : r.evaluations)
+    evaluations.append(py::dict("iteration"_a = e.iteration, "psnr_masked"_a = finite_or_none(e.psnr_masked),
+                                "psnr_unmasked"_a = finite_or_none(e.psnr_unmasked)));
+  return py::dict("prior"_a = r.prior, "iterations_planned"_a = r.iterations_planned,
+                  "iterations_run"_a = r.iterations_run, "cancelled"_a = r.cancelled, "gaussians"_a = r.gaussians,
+                  "optimised_gaussians"_a = r.optimised_gaussians, "move_threshold"_a = r.move_threshold,
+                  "scene_extent"_a = r.scene_extent, "views"_a = r.views, "views_used"_a = r.views_used,
+                  "mask_dilation"_a = r.mask_dilation, "threads"_a = r.threads, "updates"_a = r.updates,
+                  "loss"_a = r.loss, "evaluations"_a = evaluations, "seconds"_a = r.seconds);
 }
 
 py::list views_to_list(const std::vector<RefineView>& views) {
   py::list out;
-  for (const auto& v : views) {
-    py::dict d;
-    d["camera"] = v.camera;
-    d["gt"] = array_from_image(v.gt);
-    d["supervision"] = array_from_image(v.supervision);
-    py::array_t<bool> mask({py::ssize_t(v.mask.height), py::ssize_t(v.mask.width)});
-    std::copy(v.mask.data.begin(), v.mask.data.end(), mask.mutable_data());
-    d["mask"] = mask;
-    d["rect"] = py::make_tuple(v.rect.x0, v.rect.y0, v.rect.x1, v.rect.y1);
-    out.append(d);
-  }
+  for (const auto& v : views)
+    out.append(py::dict("camera"_a = v.camera, "gt"_a = array_from_image(v.gt),
+                        "supervision"_a = array_from_image(v.supervision), "mask"_a = array_from_mask(v.mask),
+                        "rect"_a = rect_tuple(v.rect)));
   return out;
 }
 
@@ -123,7 +131,7 @@ RefineProgressFn progress_from(const py::object& callback) {
   return [callback](const RefineProgress& p) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    return py::bool_(callback(p.iteration, p.iterations, p.loss, p.seconds_left)).cast<bool>();
+    return python_asks_to_stop(callback, p.iteration, p.iterations, p.loss, p.seconds_left);
   };
 }
 
@@ -141,7 +149,7 @@ void bind_refinement(py::module_& m) {
         std::vector<Image> gt;
         if (images)
           for (size_t i = 0; i < images->size(); ++i)
-            gt.push_back(image_from_array((*images)[i], ("images[" + std::to_string(i) + "]").c_str()));
+            gt.push_back(image_from_hwc_array((*images)[i], ("images[" + std::to_string(i) + "]").c_str()));
         const RefineSettings s = settings_from_dict(settings);
         const RefineProgressFn fn = progress_from(progress);
         RefineReport report;

@@ -6,13 +6,13 @@
 //   esrgan:PATH            a layers-model model.json of the same family
 //   torchscript:PATH       a TorchScript module image -> image (torchscript_prior.hpp)
 //   command:TEMPLATE       an external program enhancing a folder (command_prior.hpp)
-//   none                   no enhancement: the current render is its own I_sr
+//   none                   no enhancement: the current render is its own I_sr (identity_prior.hpp)
 #pragma once
 
 #include <memory>
 #include <string>
 
-#include "refine/image_prior.hpp"
+#include "refine/priors/image_prior.hpp"
 
 namespace arapgs {
 
@@ -24,13 +24,5 @@ struct PriorOptions {
 // Throws InputError naming the spec for an unknown kind, a missing model (saying
 // how to fetch it), or a model that cannot be loaded or run.
 std::unique_ptr<ImagePrior> make_prior(const std::string& spec, const PriorOptions& options);
-
-// No enhancement: returns copies of its inputs (the paper's ablation).
-class IdentityPrior : public ImagePrior {
- public:
-  std::string describe() const override { return "none"; }
-  int scale() const override { return 1; }
-  std::vector<Image> enhance(const std::vector<Image>& images) const override { return images; }
-};
 
 }  // namespace arapgs

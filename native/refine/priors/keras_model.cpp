@@ -1,5 +1,5 @@
 // Reading a TensorFlow.js layers-model (model.json + weight shards).
-#include "refine/keras_model.hpp"
+#include "refine/priors/keras_model.hpp"
 
 #include <cstring>
 #include <fstream>

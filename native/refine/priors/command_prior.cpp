@@ -1,5 +1,5 @@
 // Running an external enhancement program on a folder of renders (needs the image I/O area).
-#include "refine/command_prior.hpp"
+#include "refine/priors/command_prior.hpp"
 
 #if ARAPGS_WITH_IMAGES
 

@@ -1,5 +1,5 @@
 // Building and running a TensorFlow.js layers-model in libtorch.
-#include "refine/keras_network.hpp"
+#include "refine/priors/keras_network.hpp"
 
 #include <map>
 

@@ -1,5 +1,5 @@
 // TorchScript prior: torch::jit::load and a probe run that fixes the scale.
-#include "refine/torchscript_prior.hpp"
+#include "refine/priors/torchscript_prior.hpp"
 
 #include <torch/script.h>
 

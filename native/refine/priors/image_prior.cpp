@@ -1,5 +1,5 @@
 // Checks shared by every image prior.
-#include "refine/image_prior.hpp"
+#include "refine/priors/image_prior.hpp"
 
 #include <cmath>
 

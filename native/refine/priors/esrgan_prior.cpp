@@ -1,9 +1,9 @@
 // ESRGAN prior: KerasNetwork plus UpscalerJS's value scaling.
-#include "refine/esrgan_prior.hpp"
+#include "refine/priors/esrgan_prior.hpp"
 
 #include "core/errors.hpp"
 #include "refine/image_tensor.hpp"
-#include "refine/keras_network.hpp"
+#include "refine/priors/keras_network.hpp"
 
 namespace arapgs {
 

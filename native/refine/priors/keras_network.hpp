@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "refine/keras_model.hpp"
+#include "refine/priors/keras_model.hpp"
 
 namespace arapgs {
 

@@ -1,14 +1,15 @@
 // The prior factory: parses the spec, finds the model, constructs the prior.
-#include "refine/make_prior.hpp"
+#include "refine/priors/make_prior.hpp"
 
 #include <sys/stat.h>
 
 #include "core/errors.hpp"
-#include "refine/esrgan_prior.hpp"
+#include "refine/priors/esrgan_prior.hpp"
+#include "refine/priors/identity_prior.hpp"
 #if ARAPGS_WITH_IMAGES
-#include "refine/command_prior.hpp"
+#include "refine/priors/command_prior.hpp"
 #endif
-#include "refine/torchscript_prior.hpp"
+#include "refine/priors/torchscript_prior.hpp"
 
 namespace arapgs {
 

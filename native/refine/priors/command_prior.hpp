@@ -9,7 +9,7 @@
 
 #include <string>
 
-#include "refine/image_prior.hpp"
+#include "refine/priors/image_prior.hpp"
 
 namespace arapgs {
 
