@@ -52,7 +52,7 @@ def test_both_abis_are_built():
 def test_every_library_a_core_in_the_zip_needs_is_glibc_or_in_the_zip(addon_zip, tmp_path):
     with zipfile.ZipFile(addon_zip) as z:
         names = set(z.namelist())
-        cores = [n for n in names if os.path.basename(n).startswith("_core.")]
+        cores = [n for n in names if os.path.basename(n).startswith("_core.") and n.endswith(".so")]
         assert len(cores) == 2
         for name in cores:
             info = ElfInfo(z.extract(name, tmp_path))
