@@ -21,24 +21,16 @@ import argparse
 import os
 import sys
 
-import addon_utils
 import bmesh
 import bpy
 import numpy as np
 from mathutils import Matrix, Vector
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import sample_addon  # noqa: E402
 SH_C0 = 0.28209479177387814
 SEED = 0
-
-
-def enable_addon():
-    try:
-        import arap_gs  # noqa: F401  (installed add-on)
-    except ImportError:
-        sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
-    if addon_utils.enable("arap_gs", default_set=True) is None:
-        sys.exit("make_samples.py: cannot enable the arap_gs add-on")
 
 
 # --- surfaces --------------------------------------------------------------------------------
@@ -238,7 +230,7 @@ def main():
     parser = argparse.ArgumentParser(prog="make_samples.py")
     parser.add_argument("--out", default=HERE)
     args = parser.parse_args(argv)
-    enable_addon()
+    sample_addon.enable_addon("make_samples.py")
     build_scene()
     path = os.path.join(args.out, "figure_and_bar.blend")
     bpy.context.preferences.filepaths.save_version = 0  # no figure_and_bar.blend1 backup beside it

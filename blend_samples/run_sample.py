@@ -15,21 +15,17 @@ import os
 import sys
 import time
 
-import addon_utils
 import bpy
 import numpy as np
 from mathutils import Matrix
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import sample_addon  # noqa: E402
 
 
 def enable_addon():
-    try:
-        import arap_gs  # noqa: F401
-    except ImportError:
-        sys.path.insert(0, os.path.join(os.path.dirname(HERE), "addon"))
-    if addon_utils.enable("arap_gs", default_set=True) is None:
-        sys.exit("run_sample.py: cannot enable the arap_gs add-on")
+    sample_addon.enable_addon("run_sample.py")
     import arap_gs
 
     if not arap_gs.native_available():

@@ -194,3 +194,24 @@ def test_refinement_gradients_of_colour_and_opacity_match_finite_differences():
                 assert g[i, k] == pytest.approx(numeric, rel=0.05, abs=2e-5), (name, row, k)
                 checked += 1
     assert checked >= 20
+
+
+def test_moved_mask_is_the_rule_written_out():
+    """The engine's moved rows (what refine() trains, and moved_mask reports) against the rule in numpy:
+    centre moved by more than the threshold, default 1e-3 of the original's bounding-box diagonal."""
+    rng = np.random.default_rng(3)
+    n = 500
+    means = rng.uniform(-1, 1, size=(n, 3)).astype(np.float32)
+    original = arap_gs.scene_from_arrays(means, np.zeros((n, 3)), np.zeros(n), np.full((n, 3), -3.0),
+                                         np.tile([1.0, 0, 0, 0], (n, 1)))
+    deformed = original.copy()
+    shift = np.zeros((n, 3), np.float32)
+    shift[:, 0] = rng.choice([0.0, 1e-4, 2e-3, 0.3], size=n)  # diagonal ~3.46: default threshold ~3.5e-3
+    deformed.means = means + shift
+    m = original.means.astype(np.float64)
+    moved_by = np.linalg.norm(deformed.means.astype(np.float64) - m, axis=1)
+    default = 1e-3 * np.linalg.norm(m.max(axis=0) - m.min(axis=0))
+    np.testing.assert_array_equal(arap_gs.moved_mask(deformed, original), moved_by > default)
+    np.testing.assert_array_equal(arap_gs.moved_mask(deformed, original, threshold=-5), moved_by > default)
+    np.testing.assert_array_equal(arap_gs.moved_mask(deformed, original, threshold=1e-3), moved_by > 1e-3)
+    assert 0 < arap_gs.moved_mask(deformed, original).sum() < n

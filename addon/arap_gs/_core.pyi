@@ -207,6 +207,9 @@ class Renderer:
 
 def read_ply(path: str, drop_nonfinite: bool = False) -> tuple[Scene, dict[str, Any]]: ...
 def write_ply(scene: Scene, path: str, ascii: bool = False, keep_source_layout: bool = True) -> None: ...
+def moved_rows(original: Scene, deformed: Scene, threshold: float = -1.0) -> NDArray[np.int64]:
+    """Rows whose centre moved by more than ``threshold`` (negative: 1e-3 of the diagonal of the original's
+    bounding box), ascending: the rows refinement trains."""
 def knn(points: ArrayLike, queries: ArrayLike, k: int) -> tuple[NDArray[np.int32], NDArray[np.float32]]:
     """(indices (M, k), squared distances (M, k)), ascending; ties list the lower index first."""
 def parse_recipe(recipe_json: str, source: str = "recipe") -> Recipe:

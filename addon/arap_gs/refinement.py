@@ -32,7 +32,7 @@ import numpy as np
 from . import _validate as check
 from ._validate import non_negative_int as _non_negative_int
 from ._validate import positive_int as _positive_int
-from .native import refine_core
+from .native import core, refine_core
 
 __all__ = ["refine", "load_prior", "model_cache_dir", "orbit_around_edit", "moved_mask"]
 
@@ -66,13 +66,11 @@ def load_prior(spec="esrgan", model_cache=None, command_scale=1):
 def moved_mask(deformed, original, threshold=None):
     """(N,) bool: the Gaussians whose centre moved by more than ``threshold`` (scene units;
     default 1e-3 x the diagonal of the original scene's bounding box), as :func:`refine` selects them."""
-    # The same rule as the engine's default_move_threshold and moved_rows (native/refine/refine_inputs.cpp),
-    # which _refine does not expose; tests/test_refine_run.py checks the two against each other.
     _check_pair(deformed, original)
-    if threshold is None or threshold < 0:  # negative: the default, as refine() reads it
-        m = original.means.astype(np.float64)  # double throughout, as the engine selects them
-        threshold = 1e-3 * float(np.linalg.norm(m.max(axis=0) - m.min(axis=0))) if len(m) else 0.0
-    return np.linalg.norm(deformed.means.astype(np.float64) - original.means, axis=1) > float(threshold)
+    threshold = -1.0 if threshold is None or threshold < 0 else float(threshold)  # negative: the default
+    mask = np.zeros(original.count, dtype=bool)
+    mask[core().moved_rows(original, deformed, threshold)] = True  # the engine's rule, which refine() trains on
+    return mask
 
 
 def orbit_around_edit(deformed, original, count=24, size=256, up=(0.0, -1.0, 0.0), threshold=None, margin=1.15,

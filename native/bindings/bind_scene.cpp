@@ -6,6 +6,7 @@
 #include "bindings/bind.hpp"
 #include "bindings/numpy_views.hpp"
 #include "core/gaussian_scene.hpp"
+#include "core/moved_gaussians.hpp"
 #include "io/ply_io.hpp"
 #include "io/ply_schema.hpp"
 
@@ -206,6 +207,23 @@ void bind_scene(py::module_& m) {
         return py::make_tuple(s, d);
       },
       py::arg("path"), py::arg("drop_nonfinite") = false);
+  m.def(
+      "moved_rows",
+      [](const Scene& original, const Scene& deformed, double threshold) {
+        if (original.count != deformed.count)
+          throw InputError("moved_rows: the scenes have " + std::to_string(original.count) + " and " +
+                           std::to_string(deformed.count) + " Gaussians; they must be the same scene before and "
+                           "after an edit");
+        std::vector<int64_t> rows;
+        {
+          py::gil_scoped_release release;
+          rows = moved_rows(original, deformed, threshold);
+        }
+        return py::array_t<int64_t>(py::ssize_t(rows.size()), rows.data());
+      },
+      py::arg("original"), py::arg("deformed"), py::arg("threshold") = -1.0,
+      "Rows whose centre moved by more than `threshold` (negative: 1e-3 of the diagonal of the original's "
+      "bounding box), ascending: the rows refinement trains.");
   m.def(
       "write_ply",
       [](const Scene& s, const std::string& path, bool ascii, bool keep_source_layout) {

@@ -61,19 +61,6 @@ void check_refine_inputs(const GaussianScene& deformed, const GaussianScene& ori
   check_images(cameras, images);
 }
 
-double default_move_threshold(const GaussianScene& original) {
-  std::vector<int64_t> all(original.count);
-  for (int64_t i = 0; i < original.count; ++i) all[i] = i;
-  return 1e-3 * rows_diagonal(original, all);
-}
-
-std::vector<int64_t> moved_rows(const GaussianScene& original, const GaussianScene& deformed, double threshold) {
-  std::vector<int64_t> rows;
-  for (int64_t i = 0; i < original.count; ++i)
-    if ((mean_of(deformed, i) - mean_of(original, i)).norm() > threshold) rows.push_back(i);
-  return rows;
-}
-
 std::vector<int64_t> other_rows(const std::vector<int64_t>& rows, int64_t count) {
   std::vector<int64_t> out;
   out.reserve(size_t(count) - rows.size());

@@ -8,6 +8,7 @@
 #include "camera/camera.hpp"
 #include "core/gaussian_scene.hpp"
 #include "core/image.hpp"
+#include "core/moved_gaussians.hpp"  // default_move_threshold, moved_rows: the rows refinement trains
 
 namespace arapgs {
 
@@ -16,12 +17,6 @@ namespace arapgs {
 // not one (height x width x 3) image per camera with finite values.
 void check_refine_inputs(const GaussianScene& deformed, const GaussianScene& original,
                          const std::vector<Camera>& cameras, const std::vector<Image>& images);
-
-// 1e-3 x the diagonal of the bounding box of `original`'s centres.
-double default_move_threshold(const GaussianScene& original);
-
-// Rows whose centre moved by more than `threshold`: |deformed.means[i] - original.means[i]| > threshold.
-std::vector<int64_t> moved_rows(const GaussianScene& original, const GaussianScene& deformed, double threshold);
 
 // The complement of `rows` (sorted) in 0..count-1.
 std::vector<int64_t> other_rows(const std::vector<int64_t>& rows, int64_t count);
