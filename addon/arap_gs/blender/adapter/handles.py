@@ -90,6 +90,11 @@ def create_handle(splat, kind, local_position, radius_local):
     return empty
 
 
+def remove_handle(empty):
+    """Deletes a handle empty (the splat keeps its Gaussians as they are)."""
+    bpy.data.objects.remove(empty)
+
+
 def set_rest(empty):
     """The empty's current pose becomes its rest pose (moving it there deforms nothing)."""
     splat = handle_settings(empty).splat

@@ -80,7 +80,7 @@ class ARAPGS_OT_remove_handle(HandleOperator, bpy.types.Operator):
         empty = self.target_handle(context)
         if empty is None:
             return {"CANCELLED"}
-        bpy.data.objects.remove(empty)
+        ah.remove_handle(empty)
         return {"FINISHED"}
 
 
