@@ -111,7 +111,8 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.reset", icon="FILE_REFRESH")
         layout.prop(s, "live", icon="PLAY", toggle=True)
         if s.live:
-            draw_label(layout, context, live_status_text(splat.name), icon="REC")
+            text = live_status_text(splat.name)
+            draw_label(layout, context, text[:1].upper() + text[1:], icon="REC")
         missing = capabilities.short_problem("refinement")
         row = layout.row(align=True)
         row.enabled = so.has_rest_copies(splat) and missing is None

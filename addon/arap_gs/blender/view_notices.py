@@ -45,15 +45,15 @@ def draw_lines(lines, colour, from_top, region):
     blf.disable(0, blf.SHADOW)
 
 
-LIVE_TEXT = {"starting": "Live: first solve", "live": "Live: following the handles", "releasing":
-             "Live: solving the release", "full": "Live: up to date", "failed": "Live: failed"}
+LIVE_TEXT = {"starting": "first solve", "live": "following", "releasing": "solving the release",
+             "full": "up to date", "failed": "failed"}
 
 
 def live_status_text(name):
-    """What the Live indicator says about ``name`` (the panel and the 3D view's corner)."""
+    """What live mode is doing for ``name``, e.g. "following (12 steps/s)": short, to fit the sidebar."""
     status = LIVE_STATUS.get(name, {})
     state = status.get("state", "full")
-    text = LIVE_TEXT.get(state, "Live")
+    text = LIVE_TEXT.get(state, "on")
     if state == "live":
         text += f" ({live.steps_per_second(name):.0f} steps/s)"
     elif state == "failed" and status.get("message"):
@@ -63,7 +63,8 @@ def live_status_text(name):
 
 def live_lines():
     """One line per live splat object of the open file."""
-    return [f"\u25cf {name}: {live_status_text(name)}" for name in sorted(LIVE_OBJECTS) if name in bpy.data.objects]
+    return [f"\u25cf {name}: Live, {live_status_text(name)}" for name in sorted(LIVE_OBJECTS)
+            if name in bpy.data.objects]
 
 
 def _draw_live():
