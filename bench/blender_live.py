@@ -69,8 +69,9 @@ def measure(api, live, arap_gs, n, steps):
         # The timer's next tick, as the clock would give it: due for a live solve (an interval after
         # the last one) and before the settle time after the move.
         entry, (interval, settle) = live._pending[obj.name], live._timings()
-        now = max(entry["moved"], entry["solved"] + interval) + 1e-3
-        assert now - entry["moved"] < settle
+        moved = live.last_move(obj.name)
+        now = max(moved, entry["solved"] + interval) + 1e-3
+        assert now - moved < settle
         t0 = time.perf_counter()
         assert live.tick(now=now) == {obj.name: "live"}
         step_s.append(time.perf_counter() - t0)

@@ -59,16 +59,13 @@ def test_the_first_move_of_a_drag_uses_the_timer_rhythm():
     assert not clock.released(3.5, SETTLE)
 
 
-def test_a_written_release_forgets_the_drag_rhythm():
+def test_a_drag_keeps_its_rhythm_through_a_late_move():
+    """A cancelled release (the handle moved again) does not reset the rhythm: the drag goes on."""
     clock = ReleaseClock()
     last = drag(clock, 10.0, 0.4, 5)
-    clock.forget_drag()
-    start = last + MAX_CYCLE + 2.0  # the next drag, after a pause
-    clock.moved(start)
-    assert clock.cycle() == pytest.approx(0.4)  # from the ticks now
-    for i in range(4):
-        clock.ticked(start + 0.02 * (i + 1))
-    assert clock.released(start + SETTLE, SETTLE)
+    clock.moved(last + 0.9)  # a late move, after a release had started
+    assert clock.cycle() == pytest.approx(0.4)
+    assert not clock.released(last + 0.9 + 0.5, SETTLE)
 
 
 def width_of(text):

@@ -221,7 +221,7 @@ def test_live_mode_follows_the_handle_and_finishes_with_a_full_update(fresh, dat
     rest_rot = column(obj, "rot_0")
     drag_handle(drag, (0.0, 0.0, 0.05), (0.0, 0.0, math.radians(25)))  # the handler records the move
     assert obj.name in live._pending
-    t = live._pending[obj.name]["moved"]
+    t = live.last_move(obj.name)
     assert live.tick(now=t + 0.01) == {obj.name: "live"}
     # The engine's own sequence: a coarse Deformer (the live preferences) solves the moves.
     from arap_gs.blender import api
@@ -256,11 +256,11 @@ def test_a_move_during_the_release_cancels_it(fresh, data, addon):
     settle(live, obj, 1000.0)
     rotations = column(obj, "rot_0")
     drag_handle(drag, (0.0, 0.0, 0.05), (0.0, 0.0, math.radians(30)))
-    t = live._pending[obj.name]["moved"]
+    t = live.last_move(obj.name)
     assert live.tick(now=t + 10.0) == {obj.name: "releasing"}
     first_job = live._pending[obj.name]["job"]
     drag_handle(drag, (0.0, 0.03, 0.0), (0.0, 0.0, 0.0))  # moved again before the result is written
-    t2 = live._pending[obj.name]["moved"]
+    t2 = live.last_move(obj.name)
     assert live.tick(now=t2 + 0.01) == {obj.name: "live"}  # the live steps go on
     first_job.wait()
     assert live.tick(now=t2 + 0.02) == {}  # the stale result is dropped, not written

@@ -113,7 +113,7 @@ def test_undo_and_redo_keep_live_mode_as_it_is(fresh, data):
     drag = bpy.data.objects[drag.name]
     drag.location.z += 0.2
     bpy.context.view_layer.update()
-    assert live.tick(now=live._pending[name]["moved"] + 0.01) == {name: "live"}
+    assert live.tick(now=live.last_move(name) + 0.01) == {name: "live"}
     push("live drag")
     for step in (bpy.ops.ed.undo, bpy.ops.ed.undo, bpy.ops.ed.redo, bpy.ops.ed.redo):
         assert step() == {"FINISHED"}

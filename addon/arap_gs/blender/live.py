@@ -140,14 +140,20 @@ class ReleaseJob:
 
 # splat object name -> its LiveSolver
 _SOLVERS = {}
-# splat object name -> {"moved": time of the last handle move, "solved": time of the last live solve,
-#                        "clock": its ReleaseClock, "job": a ReleaseJob in progress}
+# splat object name -> {"clock": its ReleaseClock (the time of the last handle move, the drag's rhythm),
+#                        "solved": time of the last live solve, "job": a ReleaseJob in progress}
 _pending = {}
 STEP_RATE_WINDOW = 2.0  # s of live steps the steps-per-second figure counts
 
 
 def _entry(name):
-    return _pending.setdefault(name, {"moved": -1e9, "solved": -1.0, "clock": ReleaseClock()})
+    return _pending.setdefault(name, {"solved": -1.0, "clock": ReleaseClock()})
+
+
+def last_move(name):
+    """Time (time.monotonic) of the last recorded handle move of ``name``; None before the first."""
+    entry = _pending.get(name)
+    return None if entry is None else entry["clock"].last_move
 
 
 def _live_settings():
@@ -218,9 +224,7 @@ def record_updates(depsgraph, now=None):
     for update in depsgraph.updates:
         splat = _moved_splat(update)
         if splat is not None:
-            entry = _entry(splat.name)
-            entry["moved"] = now
-            entry["clock"].moved(now)
+            _entry(splat.name)["clock"].moved(now)
 
 
 @persistent
@@ -236,7 +240,8 @@ def _finish_release(obj, entry):
             return None
         raise job.error
     solver = _SOLVERS.get(obj.name)
-    if job.moved != entry["moved"] or solver is not job.solver or not solver.matches(obj, *_live_settings()):
+    moved_again = job.moved != entry["clock"].last_move
+    if moved_again or solver is not job.solver or not solver.matches(obj, *_live_settings()):
         return None  # moved again, or the edit changed: the live steps go on
     so.write_deformed_scene(obj, job.out)
     so.settings(obj).last_report = json.dumps(edit.summarise(job.deformer.report(), job.seconds, []))
@@ -251,19 +256,19 @@ def _cancelled_type():
 
 def _step(obj, entry, now, interval, settle):
     """What one tick does for one object: "live", "releasing", "full" or None (nothing due)."""
-    job = entry.get("job")
+    job, clock = entry.get("job"), entry["clock"]
     if job is not None:
-        if job.moved != entry["moved"]:
+        current = job.moved == clock.last_move
+        if not current:
             job.cancel()  # the handle moved again: this release is out of date
         if not job.done:
-            return "releasing" if job.moved == entry["moved"] else _live_if_due(obj, entry, now, interval)
+            return "releasing" if current else _live_if_due(obj, entry, now, interval)
         if _finish_release(obj, entry) == "full":
-            _pending.pop(obj.name, None)
+            _pending.pop(obj.name, None)  # the next drag starts a rhythm of its own
             return "full"
-        entry["clock"].forget_drag()
-    if entry["clock"].released(now, settle):
+    if clock.released(now, settle):
         solver, handles = live_solver(obj)
-        entry["job"] = ReleaseJob(solver, handles, entry["moved"])
+        entry["job"] = ReleaseJob(solver, handles, clock.last_move)
         return "releasing"
     return _live_if_due(obj, entry, now, interval)
 

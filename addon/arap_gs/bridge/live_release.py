@@ -54,7 +54,3 @@ class ReleaseClock:
         if self.last_move is None:
             return True
         return now - self.last_move >= self.quiet_needed(settle)
-
-    def forget_drag(self):
-        """A release was written: the next drag starts its own rhythm (the ticks' is kept)."""
-        self._move_gaps.clear()
