@@ -67,6 +67,33 @@ def test_in_blender_checks(lane, addon_zip, tmp_path):
 PORTABLE = [lane for lane in LANES if lane.checks == "portable"]
 
 
+# Blender 4.2's bpy module crashes (SIGSEGV) in bpy.ops.wm.read_userpref itself, also with no add-on
+# installed and nothing but a saved default configuration, so that lane cannot take this check.
+READS_USER_PREFERENCES = [lane for lane in LANES if lane.checks == "all" and lane.install != "legacy"
+                          and not lane.blender.startswith("4.2.")]
+
+
+@pytest.mark.parametrize("lane", READS_USER_PREFERENCES, ids=lambda lane: lane.id)
+def test_an_enabled_extension_is_there_at_the_next_start_with_its_preferences(lane, addon_zip, tmp_path):
+    """Installed as an extension and saved once, the add-on is enabled, registered and keeps the
+    preferences the user changed when the user preferences are read again, as Blender's start reads
+    them (the bpy module starts from factory settings; Debian's 3.4.1: tests/test_blender.py)."""
+    ready(lane)
+    zip_copy = tmp_path / addon_zip.name
+    shutil.copyfile(addon_zip, zip_copy)
+    first = launch.run(lane, CHECKS / "enable_and_save_prefs.py", [zip_copy, "--extension", "--set",
+                                                                   "live_nodes=2345"], tmp_path, timeout=300)
+    assert first.returncode == 0, first.stdout[-6000:]
+    found_file = tmp_path / "second_start.json"
+    second = launch.run(lane, CHECKS / "second_start.py", [found_file, "--read-userpref"], tmp_path, timeout=300)
+    assert second.returncode == 0 and found_file.exists(), second.stdout[-6000:]
+    found = json.loads(found_file.read_text())
+    assert found["enabled"] and found["module"] == "bl_ext.user_default.arap_gs"
+    assert found["preferences"]["live_nodes"] == 2345
+    assert found["preferences"]["settle_delay"] == pytest.approx(0.3)  # untouched: the default
+    assert found["operators"] and found["panel"]
+
+
 @pytest.fixture(scope="module", params=PORTABLE, ids=lambda lane: lane.id)
 def portable_run(request, addon_zip, tmp_path_factory):
     """portable_session.py's results in the lane, and its output folder."""
