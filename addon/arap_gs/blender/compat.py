@@ -135,3 +135,13 @@ def object_settings(obj, attribute):
     From 5.0 ``bpy.props`` properties are not readable as ``obj["name"]``.
     """
     return getattr(obj, attribute)
+
+
+def set_font_size(font_id, points, ui_scale):
+    """``blf.size`` at the interface scale: (font, pixels) in 4.0+, (font, points, dpi) in 3.x."""
+    import blf
+
+    try:
+        blf.size(font_id, points * ui_scale)
+    except TypeError:
+        blf.size(font_id, points, int(72 * ui_scale))

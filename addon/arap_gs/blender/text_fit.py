@@ -6,6 +6,7 @@ import textwrap
 import bpy
 
 from ..bridge.line_breaks import fit_lines
+from . import compat
 
 PANEL_MARGIN_PX = 46   # panel and box borders on both sides, at a UI scale of 1
 ICON_PX = 22           # a label's icon and its gap, at a UI scale of 1
@@ -21,10 +22,7 @@ def text_width(text, context=None):
 
     prefs = (context or bpy.context).preferences
     scale, points = prefs.system.ui_scale, prefs.ui_styles[0].widget_label.points
-    try:
-        blf.size(0, points * scale)  # Blender 4.0+
-    except TypeError:
-        blf.size(0, points, int(72 * scale))  # 3.x: size in points at a dpi
+    compat.set_font_size(0, points, scale)
     return blf.dimensions(0, text)[0]
 
 

@@ -4,7 +4,7 @@ the reason when the splat renderer cannot draw a view (so no view is blank silen
 import blf
 import bpy
 
-from . import live
+from . import compat, live
 from .ui_state import LIVE_OBJECTS, LIVE_STATUS
 
 MARGIN_PX = 14
@@ -17,10 +17,7 @@ _handle = None
 
 def _font_size(points):
     scale = bpy.context.preferences.system.ui_scale
-    try:
-        blf.size(0, points * scale)  # Blender 4.0+
-    except TypeError:
-        blf.size(0, points, int(72 * scale))
+    compat.set_font_size(0, points, scale)
     return scale
 
 
