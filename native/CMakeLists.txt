@@ -40,12 +40,36 @@ function(arapgs_portable_module target)
                        COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bundle_library.py
                                "${_gomp}" "${ARAPGS_PACKAGE_DIR}"
                        COMMENT "Bundling OpenMP's runtime with ${target}")
+    # zlib, for the compressed splat formats (see arapgs_formats below).
+    get_filename_component(_zlib "${ZLIB_LIBRARY_RELEASE}" REALPATH)
+    if(NOT _zlib)
+      get_filename_component(_zlib "${ZLIB_LIBRARY}" REALPATH)
+    endif()
+    add_custom_command(TARGET ${target} POST_BUILD
+                       COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bundle_library.py
+                               "${_zlib}" "${ARAPGS_PACKAGE_DIR}"
+                       COMMENT "Bundling zlib with ${target}")
   endif()
 endfunction()
 
 arapgs_area(core)
 arapgs_area(io)
 target_link_libraries(arapgs_io PUBLIC arapgs_core)
+# The compressed splat formats (native/formats): zstd, WebP and minizip are linked
+# from Debian's static archives (built position-independent), so _core asks nothing
+# new of the system; Debian's static zlib is not position-independent, so zlib is
+# linked as libz.so.1 and bundled next to the module like libgomp (docs/platforms.md).
+arapgs_area(formats)
+find_library(ARAPGS_ZSTD_STATIC NAMES libzstd.a REQUIRED)
+find_library(ARAPGS_WEBP_STATIC NAMES libwebp.a REQUIRED)
+find_library(ARAPGS_SHARPYUV_STATIC NAMES libsharpyuv.a)
+find_library(ARAPGS_MINIZIP_STATIC NAMES libminizip.a REQUIRED)
+find_package(ZLIB REQUIRED)
+target_link_libraries(arapgs_formats PUBLIC arapgs_io arapgs_core
+                      PRIVATE ${ARAPGS_MINIZIP_STATIC} ${ARAPGS_WEBP_STATIC} ${ARAPGS_ZSTD_STATIC} ZLIB::ZLIB)
+if(ARAPGS_SHARPYUV_STATIC)
+  target_link_libraries(arapgs_formats PRIVATE ${ARAPGS_SHARPYUV_STATIC})
+endif()
 arapgs_area(spatial)
 target_link_libraries(arapgs_spatial PUBLIC arapgs_core)
 arapgs_area(deform)
@@ -67,7 +91,7 @@ target_link_libraries(arapgs_render PUBLIC arapgs_core)
 
 file(GLOB _binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
 pybind11_add_module(_core MODULE ${_binding_sources})
-target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_metrics arapgs_camera arapgs_io arapgs_spatial arapgs_core)
+target_link_libraries(_core PRIVATE arapgs_deform arapgs_render arapgs_metrics arapgs_camera arapgs_formats arapgs_io arapgs_spatial arapgs_core)
 set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"

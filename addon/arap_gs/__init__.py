@@ -29,6 +29,9 @@ __version__ = "0.1.0"
 # Public name -> submodule that defines it.
 _EXPORTS = {
     "Scene": "scene",
+    "load_splats": "scene",
+    "save_splats": "scene",
+    "splat_format": "scene",
     "load_ply": "scene",
     "save_ply": "scene",
     "scene_info": "scene",

@@ -207,6 +207,13 @@ class Renderer:
 
 def read_ply(path: str, drop_nonfinite: bool = False) -> tuple[Scene, dict[str, Any]]: ...
 def write_ply(scene: Scene, path: str, ascii: bool = False, keep_source_layout: bool = True) -> None: ...
+def detect_scene_format(path: str) -> str:
+    """The format of an existing file or folder ("ply", "compressed-ply", "splat", "spz", "sog"), from its bytes."""
+def scene_format_for_output(path: str) -> str:
+    """The format an output name asks for."""
+def read_scene(path: str, drop_nonfinite: bool = False, lod_level: int = -1) -> tuple[Scene, dict[str, Any]]: ...
+def write_scene(scene: Scene, path: str, format: str = "", sh_degree: int = -1, ascii: bool = False,
+                keep_source_layout: bool = True, spz_version: int = 4) -> None: ...
 def moved_rows(original: Scene, deformed: Scene, threshold: float = -1.0) -> NDArray[np.int64]:
     """Rows whose centre moved by more than ``threshold`` (negative: 1e-3 of the diagonal of the original's
     bounding box), ascending: the rows refinement trains."""

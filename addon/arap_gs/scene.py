@@ -24,13 +24,56 @@ import numpy as np
 from . import _validate as check
 from .native import core
 
-__all__ = ["Scene", "load_ply", "save_ply", "scene_info", "scene_from_arrays"]
+__all__ = ["Scene", "load_splats", "save_splats", "splat_format", "load_ply", "save_ply", "scene_info",
+           "scene_from_arrays"]
+
+# The formats load_splats reads and save_splats writes (docs/conventions.md has what each keeps).
+FORMATS = ("ply", "compressed-ply", "splat", "spz", "sog")
 
 
 def __getattr__(name):
     if name == "Scene":
         return core().Scene
     raise AttributeError(name)
+
+
+def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False):
+    """Reads a splat scene in any supported format, recognised by its contents.
+
+    Formats: the standard 3DGS PLY (binary or ASCII), PlayCanvas compressed PLY,
+    antimatter15 ``.splat``, Niantic SPZ (v1 to v4) and PlayCanvas SOG (a ``.sog``
+    zip, a folder with ``meta.json``, or the ``meta.json`` itself). Every format
+    arrives in the engine's convention (the PLY's attributes and axes; SPZ's
+    y-up, z-back axes are turned back). ``lod_level`` picks a level of a SOG
+    level-of-detail set (default the finest). Raises ValueError naming the file
+    for anything unreadable. With ``return_info`` returns ``(scene, info)``: info
+    has ``format``, ``detail``, ``dropped_nonfinite`` and ``lod_levels``.
+    """
+    level = -1 if lod_level is None else check.integer(lod_level, "lod_level", minimum=0)
+    scene, info = core().read_scene(os.fspath(path), bool(drop_nonfinite), level)
+    return (scene, info) if return_info else scene
+
+
+def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_source_layout=True, spz_version=4):
+    """Writes ``scene`` in the format its name asks for, or in ``format``.
+
+    Names: ``.ply``, ``.compressed.ply``, ``.splat``, ``.spz``, ``.sog`` (a zip)
+    and ``meta.json`` (a SOG folder, the file's folder). ``sh_degree`` writes at
+    most that many SH bands (formats that hold fewer cut them: ``.splat`` keeps
+    none). ``ascii`` and ``keep_source_layout`` are as in :func:`save_ply`;
+    ``spz_version`` is 3 or 4. The file appears only once complete.
+    """
+    if format is not None and format not in FORMATS:
+        check.refuse("format", "one of " + ", ".join(FORMATS), format)
+    degree = -1 if sh_degree is None else check.integer(sh_degree, "sh_degree", minimum=0, maximum=3)
+    version = check.integer(spz_version, "spz_version", minimum=3, maximum=4)
+    core().write_scene(check.scene(scene), os.fspath(path), format or "", degree, bool(ascii),
+                       bool(keep_source_layout), version)
+
+
+def splat_format(path):
+    """The format of an existing file or folder, from its contents (one of ``FORMATS``)."""
+    return core().detect_scene_format(os.fspath(path))
 
 
 def load_ply(path, drop_nonfinite=False, return_info=False):

@@ -12,4 +12,5 @@ void bind_deform(pybind11::module_& m);
 void bind_camera_io(pybind11::module_& m);
 void bind_metrics(pybind11::module_& m);
 void bind_blender_splats(pybind11::module_& m);
+void bind_scene_file(pybind11::module_& m);
 }  // namespace arapgs::py_bind

@@ -19,4 +19,5 @@ PYBIND11_MODULE(_core, m) {
   arapgs::py_bind::bind_metrics(m);
   arapgs::py_bind::bind_render(m);
   arapgs::py_bind::bind_blender_splats(m);
+  arapgs::py_bind::bind_scene_file(m);
 }

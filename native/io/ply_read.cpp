@@ -9,6 +9,7 @@
 #include "io/mapped_file.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_io.hpp"
+#include "io/nonfinite_rows.hpp"
 #include "io/ply_schema.hpp"
 
 namespace arapgs {
@@ -282,43 +283,6 @@ void check_ascii_size(const PlyElementDecl& v, size_t available, const std::stri
                      std::to_string(available) + " bytes of ASCII data follow the header");
 }
 
-// Flags Gaussians with NaN/Inf in any standard attribute; fails or drops them.
-void handle_nonfinite(GaussianScene& s, const PlyReadOptions& options, const std::string& path,
-                      PlyReadInfo& info) {
-  const Attribute attrs[] = {Attribute::Means, Attribute::Normals, Attribute::FDc, Attribute::FRest,
-                             Attribute::Opacity, Attribute::LogScales, Attribute::Rotations};
-  const char* names[] = {"positions", "normals", "f_dc", "f_rest", "opacity", "scales", "rotations"};
-  std::vector<uint8_t> bad(static_cast<size_t>(s.count), 0);
-  int64_t bad_by_attr[7] = {0};
-  for (int a = 0; a < 7; ++a) {
-    const int w = attribute_width(s, attrs[a]);
-    if (w == 0 || (attrs[a] == Attribute::Normals && !s.has_normals)) continue;
-    const float* d = attribute_data(s, attrs[a]);
-    int64_t n_bad = 0;
-#pragma omp parallel for schedule(static) reduction(+ : n_bad)
-    for (int64_t i = 0; i < s.count; ++i) {
-      bool ok = true;
-      for (int k = 0; k < w; ++k) ok &= std::isfinite(d[i * w + k]);
-      if (!ok) { bad[i] = 1; ++n_bad; }
-    }
-    bad_by_attr[a] = n_bad;
-  }
-  int64_t total = 0;
-  for (uint8_t b : bad) total += b;
-  if (total == 0) return;
-  if (!options.drop_nonfinite) {
-    std::string where;
-    for (int a = 0; a < 7; ++a)
-      if (bad_by_attr[a]) where += (where.empty() ? "" : ", ") + std::string(names[a]);
-    throw InputError(path + ": " + std::to_string(total) + " of " + std::to_string(s.count) +
-                     " Gaussians have non-finite values (NaN or Inf) in " + where +
-                     "; load with drop_nonfinite=True (CLI: --drop-nonfinite) to drop them");
-  }
-  for (auto& b : bad) b = !b;
-  s.keep_rows(bad);
-  info.dropped_nonfinite = total;
-}
-
 const char* format_name(PlyFormat f) {
   switch (f) {
     case PlyFormat::Ascii: return "ascii";
@@ -355,7 +319,7 @@ GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, P
 
   PlyReadInfo info;
   info.format = format_name(h.format);
-  if (suspicious) handle_nonfinite(scene, options, path, info);
+  if (suspicious) info.dropped_nonfinite = handle_nonfinite_rows(scene, options.drop_nonfinite, path);
   if (info_out) *info_out = info;
   return scene;
 }

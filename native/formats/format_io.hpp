@@ -1,0 +1,30 @@
+// The per-format readers and writers behind read_scene / write_scene
+// (scene_file.hpp). Each reader returns a scene in the engine's convention and
+// names `path` in every error; each writer takes a scene whose SH degree the
+// format can hold (write_scene cuts it first) and writes through a temporary name.
+#pragma once
+
+#include <string>
+
+#include "core/gaussian_scene.hpp"
+#include "formats/scene_file.hpp"
+
+namespace arapgs {
+
+GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo& info);
+void write_compressed_ply(const GaussianScene& scene, const std::string& path);
+
+GaussianScene read_splat(const std::string& path, SceneReadInfo& info);
+void write_splat(const GaussianScene& scene, const std::string& path);
+
+GaussianScene read_spz(const std::string& path, SceneReadInfo& info);
+void write_spz(const GaussianScene& scene, const std::string& path, int version);
+
+GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info);
+void write_sog(const GaussianScene& scene, const std::string& path);
+
+// The highest SH degree each format holds (PLY 3, .splat 0, SPZ 3 in v3 and 4 in
+// v4 where the scene could hold it, compressed PLY 3, SOG 3).
+int max_sh_degree(SceneFormat format);
+
+}  // namespace arapgs

@@ -1,0 +1,21 @@
+// Formats whose reader or writer is not built yet: a clear refusal naming the file.
+#include "core/errors.hpp"
+#include "formats/format_io.hpp"
+
+namespace arapgs {
+namespace {
+[[noreturn]] void refuse(const std::string& path, const char* what) {
+  throw InputError(path + ": " + what + " is not supported yet");
+}
+}  // namespace
+
+GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo&) { refuse(path, "reading compressed PLY"); }
+void write_compressed_ply(const GaussianScene&, const std::string& path) { refuse(path, "writing compressed PLY"); }
+GaussianScene read_splat(const std::string& path, SceneReadInfo&) { refuse(path, "reading .splat"); }
+void write_splat(const GaussianScene&, const std::string& path) { refuse(path, "writing .splat"); }
+GaussianScene read_spz(const std::string& path, SceneReadInfo&) { refuse(path, "reading SPZ"); }
+void write_spz(const GaussianScene&, const std::string& path, int) { refuse(path, "writing SPZ"); }
+GaussianScene read_sog(const std::string& path, int, SceneReadInfo&) { refuse(path, "reading SOG"); }
+void write_sog(const GaussianScene&, const std::string& path) { refuse(path, "writing SOG"); }
+
+}  // namespace arapgs

@@ -1,0 +1,91 @@
+#include "formats/scene_file.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/errors.hpp"
+#include "formats/format_io.hpp"
+#include "io/nonfinite_rows.hpp"
+#include "io/ply_io.hpp"
+
+namespace arapgs {
+namespace {
+
+// A copy of `scene` with SH bands above `degree` dropped (extras and layout kept,
+// the layout only where it still matches).
+GaussianScene with_sh_degree(const GaussianScene& scene, int degree) {
+  GaussianScene out;
+  out.allocate(scene.count, degree, scene.has_normals);
+  const size_t n = static_cast<size_t>(scene.count);
+  std::memcpy(out.means.data(), scene.means.data(), n * 3 * sizeof(float));
+  if (scene.has_normals) std::memcpy(out.normals.data(), scene.normals.data(), n * 3 * sizeof(float));
+  std::memcpy(out.f_dc.data(), scene.f_dc.data(), n * 3 * sizeof(float));
+  std::memcpy(out.opacity.data(), scene.opacity.data(), n * sizeof(float));
+  std::memcpy(out.log_scales.data(), scene.log_scales.data(), n * 3 * sizeof(float));
+  std::memcpy(out.rotations.data(), scene.rotations.data(), n * 4 * sizeof(float));
+  const int m_in = scene.sh_rest_per_channel(), m_out = out.sh_rest_per_channel();
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < m_out; ++k)
+        out.f_rest[i * 3 * m_out + c * m_out + k] = scene.f_rest[i * 3 * m_in + c * m_in + k];
+  out.extras = scene.extras;
+  return out;  // no layout: the source file's f_rest properties no longer match
+}
+
+}  // namespace
+
+int max_sh_degree(SceneFormat format) {
+  switch (format) {
+    case SceneFormat::Splat: return 0;
+    default: return 3;
+  }
+}
+
+GaussianScene read_scene(const std::string& path, const SceneReadOptions& options, SceneReadInfo* info_out) {
+  SceneReadInfo info;
+  info.format = detect_scene_format(path);
+  GaussianScene scene;
+  switch (info.format) {
+    case SceneFormat::Ply: {
+      PlyReadInfo ply;
+      scene = read_ply(path, PlyReadOptions{options.drop_nonfinite}, &ply);
+      info.detail = ply.format;
+      info.dropped_nonfinite = ply.dropped_nonfinite;
+      break;
+    }
+    case SceneFormat::CompressedPly: scene = read_compressed_ply(path, info); break;
+    case SceneFormat::Splat: scene = read_splat(path, info); break;
+    case SceneFormat::Spz: scene = read_spz(path, info); break;
+    case SceneFormat::Sog: scene = read_sog(path, options.lod_level, info); break;
+  }
+  if (info.format != SceneFormat::Ply)
+    info.dropped_nonfinite = handle_nonfinite_rows(scene, options.drop_nonfinite, path);
+  if (info_out) *info_out = info;
+  return scene;
+}
+
+void write_scene(const GaussianScene& scene, const std::string& path, const SceneWriteOptions& options) {
+  scene.check_consistent("write_scene");
+  if (options.sh_degree < -1 || options.sh_degree > 3)
+    throw InputError("sh_degree: expected -1 (keep) or 0 to 3, got " + std::to_string(options.sh_degree));
+  int degree = options.sh_degree < 0 ? scene.sh_degree : std::min(options.sh_degree, scene.sh_degree);
+  degree = std::min(degree, max_sh_degree(options.format));
+  const bool cut = degree != scene.sh_degree;
+  const GaussianScene cut_scene = cut ? with_sh_degree(scene, degree) : GaussianScene{};
+  const GaussianScene& s = cut ? cut_scene : scene;
+  switch (options.format) {
+    case SceneFormat::Ply:
+      write_ply(s, path, PlyWriteOptions{options.ascii, options.keep_source_layout});
+      break;
+    case SceneFormat::CompressedPly: write_compressed_ply(s, path); break;
+    case SceneFormat::Splat: write_splat(s, path); break;
+    case SceneFormat::Spz:
+      if (options.spz_version != 3 && options.spz_version != 4)
+        throw InputError("spz_version: expected 3 or 4, got " + std::to_string(options.spz_version));
+      write_spz(s, path, options.spz_version);
+      break;
+    case SceneFormat::Sog: write_sog(s, path); break;
+  }
+}
+
+}  // namespace arapgs

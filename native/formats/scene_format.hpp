@@ -1,0 +1,35 @@
+// The splat file formats the engine reads and writes, and how a file's format is
+// recognised: by its first bytes when reading (a name can lie), by its name when
+// writing (the name is all there is).
+#pragma once
+
+#include <string>
+
+namespace arapgs {
+
+enum class SceneFormat {
+  Ply,            // the standard 3DGS PLY (binary or ASCII), native/io
+  CompressedPly,  // PlayCanvas / SuperSplat "compressed.ply": 256-splat chunks, packed fields
+  Splat,          // antimatter15 ".splat": 32 bytes per splat, no header, no SH
+  Spz,            // Niantic SPZ: v1-v3 one gzip stream, v4 "NGSP" header + zstd streams
+  Sog,            // PlayCanvas SOG v2: meta.json + WebP images, a folder or a .sog zip
+};
+
+// "ply", "compressed-ply", "splat", "spz", "sog": the names the API and the CLI use.
+const char* scene_format_name(SceneFormat format);
+
+// Parses a name from scene_format_name; throws InputError naming `what` otherwise.
+SceneFormat parse_scene_format(const std::string& name, const std::string& what);
+
+// The format of an existing file or folder, from its contents: "ply\n" then a
+// chunk element means compressed PLY, gzip or "NGSP" means SPZ, a zip or a folder
+// holding meta.json (or meta.json itself) means SOG, and a size that is a multiple
+// of 32 bytes with a ".splat" name means .splat (that format has no magic).
+// Throws InputError naming the path when nothing matches.
+SceneFormat detect_scene_format(const std::string& path);
+
+// The format an output name asks for: ".compressed.ply", ".ply", ".splat", ".spz",
+// ".sog", "meta.json" (a SOG folder). Throws InputError naming the path otherwise.
+SceneFormat scene_format_for_output(const std::string& path);
+
+}  // namespace arapgs
