@@ -24,7 +24,8 @@ def test_info_prints_count_degree_and_bounds():
     path = data_file("playbot/playbot_lod4.ply")
     info = json.loads(run_cli("info", path).stdout)
     scene = arap_gs.load_ply(path)
-    assert info["count"] == 8406 and info["sh_degree"] == 2 and info["format"] == "binary_little_endian"
+    assert info["count"] == 8406 and info["sh_degree"] == 2
+    assert info["format"] == "ply" and info["detail"] == "binary_little_endian" and info["lod_levels"] == 0
     assert info["bounds"]["min"] == pytest.approx(scene.means.min(0).tolist())
     assert info["bounds"]["max"] == pytest.approx(scene.means.max(0).tolist())
 

@@ -24,9 +24,9 @@ GLIBC_FLOOR = "2.35"
 
 
 @pytest.mark.parametrize("core", CORES, ids=lambda p: p.name)
-def test_core_needs_only_glibc_and_its_bundled_openmp(core):
+def test_core_needs_only_glibc_and_its_bundled_openmp_and_zlib(core):
     info = ElfInfo(core)
-    assert set(info.needed) - GLIBC_LIBRARIES == {"libgomp.so.1"}, info.needed
+    assert set(info.needed) - GLIBC_LIBRARIES == {"libgomp.so.1", "libz.so.1"}, info.needed
     assert info.runpath == ["$ORIGIN"]
     assert version_key(info.glibc_minimum()) <= version_key(GLIBC_FLOOR), info.version_needs
     # The bundled libgomp provides every OpenMP version the module asks for, and is no newer in glibc.
@@ -35,6 +35,11 @@ def test_core_needs_only_glibc_and_its_bundled_openmp(core):
     assert set(info.version_needs["libgomp.so.1"]) <= set(gomp.version_defs)
     assert set(gomp.needed) <= GLIBC_LIBRARIES
     assert version_key(gomp.glibc_minimum()) <= version_key(GLIBC_FLOOR)
+    # zlib (the splat formats' gzip and zip streams): bundled the same way, asking glibc only.
+    zlib = ElfInfo(PACKAGE / "libz.so.1")
+    assert zlib.soname == "libz.so.1"
+    assert set(zlib.needed) <= GLIBC_LIBRARIES
+    assert version_key(zlib.glibc_minimum()) <= version_key(GLIBC_FLOOR)
 
 
 @pytest.mark.parametrize("core", CORES, ids=lambda p: p.name)

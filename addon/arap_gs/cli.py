@@ -13,7 +13,7 @@ import importlib
 import sys
 
 # Commands in the order `--help` lists them.
-COMMANDS = ["info", "deform", "render", "refine", "cameras", "metrics"]
+COMMANDS = ["info", "convert", "deform", "render", "refine", "cameras", "metrics"]
 
 
 def build_parser():

@@ -126,6 +126,13 @@ def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, 
     return scene
 
 
+def _bytes_on_disk(path):
+    """A file's size, or the total of a folder's files (a SOG folder)."""
+    if not os.path.isdir(path):
+        return os.path.getsize(path)
+    return sum(entry.stat().st_size for entry in os.scandir(path) if entry.is_file())
+
+
 def scene_info(scene, path=None):
     """A JSON-ready summary: count, SH degree, bounds, normals, extra properties."""
     check.scene(scene)
@@ -143,5 +150,5 @@ def scene_info(scene, path=None):
         info["bounds"] = None
     if path is not None:
         info["path"] = os.fspath(path)
-        info["file_bytes"] = os.path.getsize(path)
+        info["file_bytes"] = _bytes_on_disk(path)
     return info

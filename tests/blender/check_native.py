@@ -9,7 +9,7 @@ import pathlib
 import bpy
 import numpy as np
 import pytest
-from mathutils import Vector
+from mathutils import Matrix, Vector
 
 import splat_data as sd
 
@@ -259,3 +259,27 @@ def test_held_out_capture_deforms_and_exports_like_the_cli(fresh, data, tmp_path
     subprocess.run([sys.executable, "-m", "arap_gs", "deform", str(source), "--recipe", str(recipe), "-o", str(cli)],
                    check=True, capture_output=True, env={**os.environ, "PYTHONPATH": package_parent})
     assert pathlib.Path(exported).read_bytes() == cli.read_bytes()
+
+
+@pytest.mark.parametrize("version", [3, 4])
+def test_blenders_own_spz_importer_reads_our_files(fresh, data, tmp_path, addon, version):
+    """Blender 5.3's importer decodes the SPZ the add-on writes to the same splats, placed where the
+    add-on's own import (Y down) puts them: SPZ's y-up, z-back axes turned to Blender's by both."""
+    path = tmp_path / f"ours_v{version}.spz"
+    addon.save_splats(addon.load_ply(data("fruit_drops/fruit_drops_minimal.ply")), path, spz_version=version)
+    assert bpy.ops.arap_gs.import_ply(filepath=str(path), axis="Y_DOWN") == {"FINISHED"}
+    ours = bpy.context.active_object  # Y_DOWN: the engine scene keeps the PLY's axes, the object turns them
+    ours_world = np.asarray(ours.matrix_world, np.float64)
+    ours_positions = sd.positions(ours) @ ours_world[:3, :3].T + ours_world[:3, 3]
+    assert bpy.ops.wm.spz_import(filepath=str(path)) == {"FINISHED"}
+    theirs = bpy.context.active_object
+    assert theirs is not ours and sd.count(theirs) == sd.count(ours)
+    assert Matrix(theirs.matrix_world) == Matrix.Identity(4)
+    theirs_positions = sd.attribute(theirs, "position", 3)
+    # Both decode the same quantised integers; only float rounding differs.
+    np.testing.assert_allclose(theirs_positions, ours_positions, atol=2e-6, rtol=0)
+    scene = addon.load_splats(path)  # Blender's conventions: linear scale, sigmoid alpha, raw DC
+    np.testing.assert_allclose(sd.attribute(theirs, "scale", 3), np.exp(scene.log_scales), rtol=1e-5, atol=0)
+    base = sd.attribute(theirs, "radiance:base", 4)
+    np.testing.assert_allclose(base[:, 3], 1 / (1 + np.exp(-scene.opacity.astype(np.float64))), atol=1e-6)
+    np.testing.assert_allclose(base[:, :3], scene.f_dc, atol=1e-6)

@@ -17,6 +17,7 @@ import os
 
 import numpy as np
 
+from ..bridge.format_names import splat_name
 from ..bridge.settings import ExportSettings, ImportSettings
 from .adapter import splat_object as so
 
@@ -32,21 +33,23 @@ def _context():
 # --- import / export -------------------------------------------------------------------------
 
 
-def import_ply(filepath, settings=None, collection=None, **options):
-    """Imports a 3DGS PLY as a splat object, links it and makes it active.
+def import_splats(filepath, settings=None, collection=None, **options):
+    """Imports a splat scene as a splat object, links it and makes it active.
 
-    In Blender 5.3+ the object is Blender's own splat point cloud; below, a mesh with the
-    add-on's display.
+    Any format :func:`arap_gs.load_splats` reads: PLY, compressed PLY, .splat, SPZ, SOG
+    (a ``.sog`` zip, a folder, or its ``meta.json``). In Blender 5.3+ the object is
+    Blender's own splat point cloud; below, a mesh with the add-on's display.
 
     ``options`` are :class:`arap_gs.bridge.settings.ImportSettings` fields
-    (axis, quality, drop_nonfinite, standard_view). Returns the object.
+    (axis, quality, drop_nonfinite, standard_view, lod_level). Returns the object.
     """
-    from ..scene import load_ply
+    from ..scene import load_splats
 
     settings = settings or ImportSettings(filepath=os.fspath(filepath), **options)
     context = _context()
-    scene = load_ply(settings.filepath, drop_nonfinite=settings.drop_nonfinite)
-    name = os.path.splitext(os.path.basename(settings.filepath))[0] or "Splat"
+    scene = load_splats(settings.filepath, drop_nonfinite=settings.drop_nonfinite,
+                        lod_level=None if settings.lod_level < 0 else settings.lod_level)
+    name = splat_name(settings.filepath)
     collection = collection or context.collection or context.scene.collection
     obj = so.create_splat_object(scene, name, collection, source_path=os.path.abspath(settings.filepath),
                                  axis=settings.axis, quality=settings.quality)
@@ -54,6 +57,10 @@ def import_ply(filepath, settings=None, collection=None, **options):
         context.scene.view_settings.view_transform = "Standard"
     _make_active(context, obj)
     return obj
+
+
+# The 3DGS PLY importer's name, kept for scripts written before the other formats.
+import_ply = import_splats
 
 
 def new_splat_object(scene, name="Splat", axis="NONE", quality=False, collection=None):
@@ -85,21 +92,28 @@ def export_scene(obj, apply_transform=True, keep_layout=True):
     return transform_scene(scene, matrix)
 
 
-def export_ply(obj, filepath, settings=None, **options):
-    """Writes a splat object as a 3DGS PLY (temporary file renamed into place).
+def export_splats(obj, filepath, settings=None, **options):
+    """Writes a splat object in the format its file name asks for, or ``file_format``
+    (temporary file renamed into place).
 
-    ``options`` are :class:`arap_gs.bridge.settings.ExportSettings` fields.
-    Refuses to write over the object's own source file unless
-    ``overwrite_source``. Returns the path written.
+    ``options`` are :class:`arap_gs.bridge.settings.ExportSettings` fields (apply_transform,
+    layout, ascii, overwrite_source, file_format, sh_degree, spz_version). Refuses to write
+    over the object's own source file unless ``overwrite_source``. Returns the path written.
     """
-    from ..scene import save_ply
+    from ..scene import save_splats
 
     settings = settings or ExportSettings(filepath=os.fspath(filepath), **options)
     so.record(obj)  # a clear error for objects that are not splats
     check_not_source(obj, settings)
     scene = export_scene(obj, settings.apply_transform, keep_layout=settings.layout == "SOURCE")
-    save_ply(scene, settings.filepath, ascii=settings.ascii, keep_source_layout=settings.layout == "SOURCE")
+    save_splats(scene, settings.filepath, format=settings.file_format or None,
+                sh_degree=None if settings.sh_degree < 0 else settings.sh_degree, ascii=settings.ascii,
+                keep_source_layout=settings.layout == "SOURCE", spz_version=settings.spz_version)
     return settings.filepath
+
+
+# The 3DGS PLY exporter's name, kept for scripts written before the other formats.
+export_ply = export_splats
 
 
 def check_not_source(obj, settings):

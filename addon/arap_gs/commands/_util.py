@@ -47,6 +47,8 @@ def check_output_path(output, *inputs):
         if path and os.path.exists(path) and os.path.exists(output) and os.path.samefile(path, output):
             raise ValueError(f"{output}: the output would overwrite the input {path}; choose another output path")
     folder = os.path.dirname(os.path.abspath(output))
+    if os.path.basename(output) == "meta.json":
+        folder = os.path.dirname(folder)  # a SOG folder: the writer makes FOLDER, its parent must exist
     if not os.path.isdir(folder):
         raise ValueError(f"{output}: the folder {folder} does not exist")
 

@@ -1,4 +1,4 @@
-"""``deform SCENE.ply --recipe EDIT.json -o OUT.ply [--report REPORT.json]``: one ARAP edit."""
+"""``deform SCENE --recipe EDIT.json -o OUT [--report REPORT.json]``: one ARAP edit (any splat format in and out)."""
 
 import time
 
@@ -9,19 +9,20 @@ def add_parser(sub):
     p = sub.add_parser("deform", help="apply an edit recipe (handles, anchors, parameters) to a scene",
                        description="Deforms SCENE.ply as rigidly as possible so that its handles reach their "
                                    "targets, and writes the result (the input is never modified).")
-    p.add_argument("scene", metavar="SCENE.ply")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
     p.add_argument("--recipe", required=True, metavar="EDIT.json", help="the edit (see docs/recipes.md)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT.ply")
+    p.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="the edited scene; its name picks the format (.ply, .compressed.ply, .splat, .spz, .sog)")
     p.add_argument("--report", metavar="REPORT.json", help="write parameters, timings, energies and counts")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
-    p.add_argument("--ascii", action="store_true", help="write an ASCII PLY")
+    p.add_argument("--ascii", action="store_true", help="PLY output: write ASCII")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     return p
 
 
 def run(args):
     from ..deformation import Deformer, parse_recipe
-    from ..scene import load_ply, save_ply
+    from ..scene import load_splats, save_splats
 
     check_output_path(args.output, args.scene, args.recipe)
     if args.report:
@@ -30,7 +31,7 @@ def run(args):
     t0 = time.perf_counter()
     recipe = parse_recipe(args.recipe)  # checked before the scene is loaded; the Deformer takes it as it is
     progress.message(f"loading {args.scene}")
-    scene, read = load_ply(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
+    scene, read = load_splats(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
     t_load = time.perf_counter() - t0
     progress.message(f"{scene.count} Gaussians, SH degree {scene.sh_degree}")
 
@@ -39,9 +40,10 @@ def run(args):
     deformer.apply(scene)  # in place: the file on disk is the original
     t_save = time.perf_counter()
     progress.message(f"writing {args.output}")
-    save_ply(scene, args.output, ascii=args.ascii)
+    save_splats(scene, args.output, ascii=args.ascii)
     report = deformer.report()
-    report["input"] = {"path": args.scene, "format": read["format"], "dropped_nonfinite": read["dropped_nonfinite"]}
+    report["input"] = {"path": args.scene, "format": read["format"], "detail": read["detail"],
+                       "dropped_nonfinite": read["dropped_nonfinite"]}
     report["output"] = args.output
     report["timings_s"]["load"] = t_load
     report["timings_s"]["save"] = time.perf_counter() - t_save

@@ -1,21 +1,22 @@
-"""``info SCENE.ply``: prints a JSON summary of a scene."""
+"""``info SCENE``: prints a JSON summary of a scene (any splat format)."""
 
 import json
 
 
 def add_parser(sub):
     p = sub.add_parser("info", help="print a JSON summary of a scene (count, SH degree, bounds)")
-    p.add_argument("scene", metavar="SCENE.ply")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
+    p.add_argument("--lod-level", metavar="L", type=int, help="SOG level-of-detail sets: the level (default finest)")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
     return p
 
 
 def run(args):
-    from ..scene import load_ply, scene_info
+    from ..scene import load_splats, scene_info
 
-    scene, read = load_ply(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
+    scene, read = load_splats(args.scene, drop_nonfinite=args.drop_nonfinite, lod_level=args.lod_level,
+                              return_info=True)
     info = scene_info(scene, path=args.scene)
-    info["format"] = read["format"]
-    info["dropped_nonfinite"] = read["dropped_nonfinite"]
+    info.update(read)
     print(json.dumps(info, indent=2))
     return 0

@@ -18,9 +18,10 @@ def add_parser(sub):
         help="fine-tune the appearance of an edited scene with an image prior",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("deformed", metavar="DEFORMED.ply", help="the edited scene")
-    p.add_argument("--original", metavar="ORIGINAL.ply", required=True, help="the scene before the edit")
-    p.add_argument("-o", "--output", metavar="OUT.ply", required=True, help="where to write the refined scene")
+    p.add_argument("deformed", metavar="DEFORMED", help="the edited scene (any splat format)")
+    p.add_argument("--original", metavar="ORIGINAL", required=True, help="the scene before the edit")
+    p.add_argument("-o", "--output", metavar="OUT", required=True,
+                   help="where to write the refined scene (its name picks the format)")
     p.add_argument("--report", metavar="REPORT.json", help="write losses, PSNRs and timings here")
     views = p.add_argument_group("views")
     views.add_argument("--cameras", metavar="FILE", help="dataset cameras (COLMAP, transforms.json, cameras.json)")
@@ -88,7 +89,7 @@ def _db(value):
 
 def run(args):
     from ..refinement import load_prior, refine
-    from ..scene import load_ply, save_ply
+    from ..scene import load_splats, save_splats
     from .._validate import comma_separated_numbers
     from ._util import check_output_path, write_json
 
@@ -99,8 +100,8 @@ def run(args):
             check_output_path(path, args.deformed, args.original)
     if args.images and not args.cameras:
         raise ValueError("--images needs --cameras (the dataset's camera file)")
-    deformed = load_ply(args.deformed)
-    original = load_ply(args.original)
+    deformed = load_splats(args.deformed)
+    original = load_splats(args.original)
     prior = load_prior(args.prior, command_scale=args.prior_scale)
     settings = dict(update_every=args.update_every, views_per_update=args.views_per_update,
                     background=comma_separated_numbers(args.background, 3, "--background"), eval_every=args.eval_every,
@@ -115,7 +116,7 @@ def run(args):
         up=comma_separated_numbers(args.up, 3, "--up"), prior=prior, iterations=args.iterations, seed=args.seed,
         progress=_progress_printer(args.quiet), **settings)
     t_refine = time.perf_counter()
-    save_ply(refined, args.output)
+    save_splats(refined, args.output)
     report["seconds"]["load"] = t_load - t0
     report["seconds"]["save"] = time.perf_counter() - t_refine
     report["inputs"] = {"deformed": args.deformed, "original": args.original, "cameras": args.cameras,

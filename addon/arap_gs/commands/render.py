@@ -1,4 +1,4 @@
-"""``render SCENE.ply (--camera FILE --index I | --orbit N) -o OUT.png``: renders a scene to images.
+"""``render SCENE (--camera FILE --index I | --orbit N) -o OUT.png``: renders a scene to images.
 
 With ``--camera`` one camera of a dataset (COLMAP model folder, transforms.json or cameras.json)
 is rendered; with ``--orbit N`` N cameras on a ring around the scene are, each to a numbered
@@ -19,7 +19,7 @@ def add_parser(sub):
         help="render a scene from a dataset camera or from orbit cameras to PNG/JPEG/EXR",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("scene", metavar="SCENE.ply")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
     p.add_argument("-o", "--output", metavar="OUT.png", required=True,
                    help="image to write (.png, .jpg, .exr); with --orbit the stem of the numbered images")
     views = p.add_mutually_exclusive_group(required=True)
@@ -64,7 +64,7 @@ def run(args):
     from ..cameras import load_cameras
     from ..images import image_io_error, write_image
     from ..rendering import Renderer
-    from ..scene import load_ply
+    from ..scene import load_splats
     from .._validate import comma_separated_numbers, positive_int
     from ._util import StageProgress, check_output_path
 
@@ -83,7 +83,7 @@ def run(args):
 
     progress = StageProgress(args.quiet)
     progress("load scene", 0.0)
-    scene = load_ply(args.scene)
+    scene = load_splats(args.scene)
     if args.orbit is not None:
         if args.index is not None:
             raise ValueError("--index selects a dataset camera; it cannot be used with --orbit")

@@ -1,10 +1,15 @@
-"""File > Import / Export > Gaussian Splat (.ply)."""
+"""File > Import / Export > Gaussian Splat (.ply, .spz, .sog, .splat).
+
+The operators keep their first names (arap_gs.import_ply / export_ply) so that scripts
+and key maps made for the PLY-only versions keep working.
+"""
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty
+from bpy.props import BoolProperty, EnumProperty, IntProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
-from ...bridge.settings import ExportSettings, ImportSettings
+from ...bridge.format_names import format_of_name, with_format_ending
+from ...bridge.settings import IMPORT_PATTERNS, ExportSettings, ImportSettings
 from .. import api
 from ..adapter import splat_object as so
 from ..selection import active_splat
@@ -17,15 +22,31 @@ AXIS_ITEMS = [
 ]
 
 
+FORMAT_ITEMS = [
+    ("auto", "From File Name", "The format the file name's ending names (.ply, .compressed.ply, .spz, .sog, .splat); "
+     "PLY when it names none"),
+    ("ply", "PLY", "The standard 3DGS PLY: every attribute as trained, lossless"),
+    ("compressed-ply", "Compressed PLY", "PlayCanvas / SuperSplat compressed.ply: about 4x smaller, quantised"),
+    ("spz", "SPZ", "Niantic SPZ (Scaniverse; Blender 5.3 imports it): about 10x smaller, quantised"),
+    ("sog", "SOG", "PlayCanvas SOG (SuperSplat): WebP images in a .sog zip, codebook-quantised"),
+    ("splat", ".splat", "antimatter15 .splat: 32 bytes per splat, no SH (view-dependent colour dropped)"),
+]
+SH_ITEMS = [("KEEP", "Keep", "Every SH band the splat has (as far as the format holds)"),
+            ("0", "0 (Diffuse)", "Colour only"), ("1", "1", "SH degree 1"), ("2", "2", "SH degree 2"),
+            ("3", "3", "SH degree 3")]
+
+
 class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
-    """Import a 3D Gaussian Splatting scene (.ply) as a splat object"""
+    """Import a Gaussian splat scene (PLY, compressed PLY, SPZ, SOG or .splat) as a splat object"""
 
     bl_idname = "arap_gs.import_ply"
     bl_label = "Import Gaussian Splat"
     bl_options = {"REGISTER", "UNDO", "PRESET"}
 
     filename_ext = ".ply"
-    filter_glob: file_filter("*.ply")
+    filter_glob: file_filter(IMPORT_PATTERNS)
+    lod_level: IntProperty(name="LOD Level", description="SOG level-of-detail sets (lod-meta.json): the level to "
+                           "import; -1 imports the finest", default=-1, min=-1, soft_max=16)
     axis: EnumProperty(name="Up Axis", description="Which way is up in the file (set as the object's rotation; "
                        "the data keep the file's axes)", items=AXIS_ITEMS, default="Y_DOWN")
     quality: BoolProperty(name="Quality Display", description="Start in the ellipsoid display mode",
@@ -48,7 +69,8 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
 
     def execute(self, context):
         settings = ImportSettings(filepath=self.filepath, axis=self.axis, quality=self.quality,
-                                  drop_nonfinite=self.drop_nonfinite, standard_view=self.standard_view)
+                                  drop_nonfinite=self.drop_nonfinite, standard_view=self.standard_view,
+                                  lod_level=self.lod_level)
         try:
             obj = api.import_ply(settings.filepath, settings)
         except USER_ERRORS as exc:
@@ -57,15 +79,27 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
         return {"FINISHED"}
 
 
+def _format_changed(self, context):
+    self.filepath = with_format_ending(self.filepath, self.file_format)
+
+
 class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
-    """Export the active splat object as a standard 3D Gaussian Splatting .ply"""
+    """Export the active splat object as PLY, compressed PLY, SPZ, SOG or .splat"""
 
     bl_idname = "arap_gs.export_ply"
     bl_label = "Export Gaussian Splat"
     bl_options = {"REGISTER"}
 
-    filename_ext = ".ply"
-    filter_glob: file_filter("*.ply")
+    # The ending follows File Format (check() below), so ExportHelper's own is empty.
+    filename_ext = ""
+    filter_glob: file_filter("*.ply;*.spz;*.sog;*.splat")
+    file_format: EnumProperty(name="File Format", description="The format written", items=FORMAT_ITEMS,
+                              default="auto", update=_format_changed)
+    sh_degree: EnumProperty(name="SH Degree", description="The spherical-harmonic bands written (view-dependent "
+                            "colour); fewer bands, smaller file", items=SH_ITEMS, default="KEEP")
+    spz_version: EnumProperty(name="SPZ Version", description="Version of the SPZ file",
+                              items=[("4", "4", "zstd streams (current; splat-transform's default)"),
+                                     ("3", "3", "one gzip stream (older readers, Blender 5.3)")], default="4")
     apply_transform: BoolProperty(
         name="Apply Transform",
         description="Bake the object's placement since import (location, rotation, uniform scale) into "
@@ -87,13 +121,38 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     def invoke(self, context, event):
         obj = active_splat(context)
         if not self.filepath and obj is not None:
-            self.filepath = bpy.path.ensure_ext(f"{obj.name}_edited", ".ply")
+            self.filepath = with_format_ending(f"{obj.name}_edited", self.file_format)
         return ExportHelper.invoke(self, context, event)
+
+    def check(self, context):
+        wanted = with_format_ending(self.filepath, self.file_format)
+        if wanted != self.filepath:
+            self.filepath = wanted
+            return True
+        return False
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(self, "file_format")
+        layout.prop(self, "apply_transform")
+        layout.prop(self, "sh_degree")
+        chosen = format_of_name(self.filepath) if self.file_format == "auto" else self.file_format
+        if chosen in ("ply", None):
+            layout.prop(self, "layout")
+            layout.prop(self, "ascii")
+        elif chosen == "spz":
+            layout.prop(self, "spz_version")
+        layout.prop(self, "overwrite_source")
 
     def execute(self, context):
         try:
-            settings = ExportSettings(filepath=self.filepath, apply_transform=self.apply_transform,
-                                      layout=self.layout, ascii=self.ascii, overwrite_source=self.overwrite_source)
+            filepath = with_format_ending(self.filepath, self.file_format)
+            settings = ExportSettings(filepath=filepath, apply_transform=self.apply_transform, layout=self.layout,
+                                      ascii=self.ascii, overwrite_source=self.overwrite_source,
+                                      file_format=format_of_name(filepath),
+                                      sh_degree=-1 if self.sh_degree == "KEEP" else int(self.sh_degree),
+                                      spz_version=int(self.spz_version))
             api.export_ply(active_splat(context), settings.filepath, settings)
         except USER_ERRORS as exc:
             return report_failure(self, exc)
@@ -102,11 +161,11 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
 
 
 def menu_import(self, context):
-    self.layout.operator(ARAPGS_OT_import_ply.bl_idname, text="Gaussian Splat (.ply)")
+    self.layout.operator(ARAPGS_OT_import_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat)")
 
 
 def menu_export(self, context):
-    self.layout.operator(ARAPGS_OT_export_ply.bl_idname, text="Gaussian Splat (.ply)")
+    self.layout.operator(ARAPGS_OT_export_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat)")
 
 
 CLASSES = (ARAPGS_OT_import_ply, ARAPGS_OT_export_ply)

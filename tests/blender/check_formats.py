@@ -1,0 +1,83 @@
+"""The splat formats in Blender: import and export of compressed PLY, SPZ, SOG and .splat
+through the operators, as a user runs them (Blender 5.3's own SPZ importer reading the
+add-on's files is in check_native.py)."""
+
+import bpy
+import numpy as np
+import pytest
+
+import splat_data as sd
+
+SOURCE = "fruit_drops/fruit_drops_minimal.ply"   # SH degree 3, un-normalised quaternions
+FORMATS = {"compressed-ply": ".compressed.ply", "spz": ".spz", "sog": ".sog", "splat": ".splat"}
+
+
+def import_file(path, **options):
+    assert bpy.ops.arap_gs.import_ply(filepath=str(path), **options) == {"FINISHED"}
+    return bpy.context.active_object
+
+
+def test_the_import_browser_lists_every_format():
+    props = bpy.ops.arap_gs.import_ply.get_rna_type().properties
+    shown = props["filter_glob"].default.split(";")
+    assert {"*.ply", "*.spz", "*.sog", "*.splat", "meta.json"} <= set(shown)
+    exports = bpy.ops.arap_gs.export_ply.get_rna_type().properties
+    assert {item.identifier for item in exports["file_format"].enum_items} == {"auto", "ply", *FORMATS}
+
+
+@pytest.mark.parametrize("fmt", sorted(FORMATS))
+def test_import_gives_what_the_engine_reads(fresh, data, tmp_path, addon, fmt):
+    """A file the engine wrote imports as exactly the scene the engine reads from it."""
+    path = tmp_path / ("scene" + FORMATS[fmt])
+    addon.save_splats(addon.load_ply(data(SOURCE)), path)
+    expected = addon.load_splats(path)
+    obj = import_file(path, axis="NONE")
+    assert obj.name == "scene" and sd.count(obj) == len(expected)
+    np.testing.assert_array_equal(sd.positions(obj), expected.means)
+    assert sd.sh_count(obj) == expected.sh_degree
+
+
+@pytest.mark.parametrize("fmt", sorted(FORMATS))
+def test_export_writes_what_the_engine_writes(fresh, data, tmp_path, addon, fmt):
+    """Export in a format (chosen by name, and by the File Format option) gives the same bytes as the
+    engine writing the object's scene in that format: the operator adds nothing and loses nothing."""
+    obj = import_file(data(SOURCE))
+    as_ply = tmp_path / "object.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(as_ply)) == {"FINISHED"}
+    by_name = tmp_path / ("by_name" + FORMATS[fmt])
+    assert bpy.ops.arap_gs.export_ply(filepath=str(by_name)) == {"FINISHED"}
+    by_option = tmp_path / "by_option.ply"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(by_option), file_format=fmt) == {"FINISHED"}
+    written = tmp_path / ("by_option" + FORMATS[fmt])
+    assert not by_option.exists() and written.exists()
+    reference = tmp_path / ("engine" + FORMATS[fmt])
+    addon.save_splats(addon.load_ply(as_ply), reference)
+    assert by_name.read_bytes() == reference.read_bytes() == written.read_bytes()
+    assert obj.name in bpy.data.objects
+
+
+def test_export_sh_degree_option(fresh, data, tmp_path, addon):
+    import_file(data(SOURCE))
+    out = tmp_path / "low.spz"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out), sh_degree="1") == {"FINISHED"}
+    assert addon.load_splats(out).sh_degree == 1
+    out3 = tmp_path / "v3.spz"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out3), spz_version="3") == {"FINISHED"}
+    assert out3.read_bytes()[:2] == b"\x1f\x8b" and out.read_bytes()[:4] == b"NGSP"
+
+
+def test_a_failed_export_leaves_no_file(fresh, data, tmp_path):
+    import_file(data(SOURCE))
+    missing = tmp_path / "no_such_folder" / "out.spz"
+    with pytest.raises(RuntimeError):
+        bpy.ops.arap_gs.export_ply(filepath=str(missing))
+    assert not missing.parent.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+def test_a_corrupt_file_reports_and_creates_nothing(fresh, tmp_path):
+    bad = tmp_path / "bad.spz"
+    bad.write_bytes(b"NGSP\x04\x00\x00\x00" + b"\xff" * 24)
+    with pytest.raises(RuntimeError, match="bad.spz"):
+        bpy.ops.arap_gs.import_ply(filepath=str(bad))
+    assert len(bpy.data.objects) == 0

@@ -1,0 +1,47 @@
+"""File names and splat formats in the import and export operators (pure Python)."""
+
+import pytest
+
+from arap_gs.bridge.format_names import format_of_name, splat_name, with_format_ending
+from arap_gs.bridge.settings import ExportSettings, ImportSettings
+
+
+@pytest.mark.parametrize("name, expected", [
+    ("a/scene.ply", "ply"), ("scene.compressed.ply", "compressed-ply"), ("S.SPZ", "spz"), ("x.sog", "sog"),
+    ("x.splat", "splat"), ("out/meta.json", "sog"), ("scene", None), ("scene.json", None)])
+def test_format_of_name(name, expected):
+    assert format_of_name(name) == expected
+
+
+@pytest.mark.parametrize("path, fmt, expected", [
+    ("/t/a_edited", "auto", "/t/a_edited.ply"),                 # no ending: PLY
+    ("/t/a.spz", "auto", "/t/a.spz"),                           # the name decides
+    ("/t/a.ply", "spz", "/t/a.spz"),
+    ("/t/a.compressed.ply", "ply", "/t/a.ply"),                 # the longer ending is the format's
+    ("/t/a.ply", "compressed-ply", "/t/a.compressed.ply"),
+    ("/t/a.spz", "spz", "/t/a.spz"),
+    ("/t/folder/meta.json", "sog", "/t/folder/meta.json"),      # a SOG folder stays one
+    ("/t/folder/meta.json", "spz", "/t/folder.spz"),
+    ("/t/a.sog", "splat", "/t/a.splat"),
+    ("", "spz", ""),
+])
+def test_with_format_ending(path, fmt, expected):
+    assert with_format_ending(path, fmt) == expected
+
+
+@pytest.mark.parametrize("path, expected", [
+    ("/t/guitar.compressed.ply", "guitar"), ("/t/bike.spz", "bike"), ("/t/robot/meta.json", "robot"),
+    ("/t/set/lod-meta.json", "set"), ("/t/a.b.ply", "a.b"), ("/t/x.sog", "x"), ("/t/.spz", "Splat")])
+def test_splat_name(path, expected):
+    assert splat_name(path) == expected
+
+
+def test_settings_refuse_bad_format_options():
+    with pytest.raises(ValueError, match="file_format: expected one of"):
+        ExportSettings(filepath="a.x", file_format="obj")
+    with pytest.raises(ValueError, match="sh_degree: expected -1"):
+        ExportSettings(filepath="a.ply", sh_degree=4)
+    with pytest.raises(ValueError, match="spz_version: expected 3 or 4"):
+        ExportSettings(filepath="a.spz", spz_version=2)
+    with pytest.raises(ValueError, match="lod_level: expected -1"):
+        ImportSettings(filepath="a.sog", lod_level=-2)
