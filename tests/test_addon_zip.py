@@ -22,11 +22,11 @@ def test_zip_holds_package_engine_and_both_manifests(tmp_path):
     names = zipfile.ZipFile(path).namelist()
     assert all(n.startswith("arap_gs/") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
-    # Both Python ABIs side by side (3.11: Blender 3.4 - 5.0; 3.13: 5.1+), and OpenMP's runtime.
+    # Both Python ABIs side by side (3.11: Blender 3.4 - 5.0; 3.13: 5.1+), OpenMP's runtime and zlib.
     for abi in ("311", "313"):
         assert f"arap_gs/_core.cpython-{abi}-x86_64-linux-gnu.so" in names
         assert re.search(rf"cp{abi} .*_core needs glibc >= 2\.\d+", proc.stderr), proc.stderr
-    assert "arap_gs/libgomp.so.1" in names
+    assert "arap_gs/libgomp.so.1" in names and "arap_gs/libz.so.1" in names
     for built in (ROOT / "addon" / "arap_gs").glob("_*.cpython-*.so"):  # _image and _refine, when built
         assert f"arap_gs/{built.name}" in names
     for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py",
