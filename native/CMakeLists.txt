@@ -67,6 +67,10 @@ find_library(ARAPGS_MINIZIP_STATIC NAMES libminizip.a REQUIRED)
 find_package(ZLIB REQUIRED)
 target_link_libraries(arapgs_formats PUBLIC arapgs_io arapgs_core
                       PRIVATE ${ARAPGS_MINIZIP_STATIC} ${ARAPGS_WEBP_STATIC} ${ARAPGS_ZSTD_STATIC} ZLIB::ZLIB)
+# The readers and writers must agree bit for bit with splat-transform (JavaScript rounds
+# every multiply and every add): no fused multiply-adds in this area, although the build
+# targets x86-64-v3, which has FMA, and GCC fuses across statements by default.
+target_compile_options(arapgs_formats PRIVATE -ffp-contract=off)
 if(ARAPGS_SHARPYUV_STATIC)
   target_link_libraries(arapgs_formats PRIVATE ${ARAPGS_SHARPYUV_STATIC})
 endif()

@@ -30,11 +30,18 @@ def test_info_prints_count_degree_and_bounds():
     assert info["bounds"]["max"] == pytest.approx(scene.means.max(0).tolist())
 
 
-def test_info_reports_bad_files_in_one_line():
-    proc = run_cli("info", data_file("guitar/guitar.compressed.ply"), check=False)
+def test_info_reads_a_compressed_ply():
+    info = json.loads(run_cli("info", data_file("guitar/guitar.compressed.ply")).stdout)
+    assert info["format"] == "compressed-ply" and info["count"] == 90854 and info["sh_degree"] == 0
+
+
+def test_info_reports_bad_files_in_one_line(tmp_path):
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\nend_header\n")
+    proc = run_cli("info", bad, check=False)
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0
-    assert "compressed PLY" in proc.stderr and "not supported yet" in proc.stderr
+    assert "bad.ply" in proc.stderr
 
 
 def write_inputs(tmp_path):

@@ -92,8 +92,8 @@ def test_f_rest_is_channel_major_in_file_order(tmp_path):
     np.testing.assert_array_equal(scene.f_rest[0], np.arange(9))
 
 
-def test_compressed_ply_is_a_clear_error():
-    with pytest.raises(ValueError, match="compressed PLY .* is not supported yet"):
+def test_compressed_ply_is_sent_to_load_splats():
+    with pytest.raises(ValueError, match="a compressed PLY .*: read it with arap_gs.load_splats"):
         arap_gs.load_ply(data_file("guitar/guitar.compressed.ply"))
 
 

@@ -9,10 +9,6 @@ namespace {
 }
 }  // namespace
 
-GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo&) { refuse(path, "reading compressed PLY"); }
-void write_compressed_ply(const GaussianScene&, const std::string& path) { refuse(path, "writing compressed PLY"); }
-GaussianScene read_splat(const std::string& path, SceneReadInfo&) { refuse(path, "reading .splat"); }
-void write_splat(const GaussianScene&, const std::string& path) { refuse(path, "writing .splat"); }
 GaussianScene read_spz(const std::string& path, SceneReadInfo&) { refuse(path, "reading SPZ"); }
 void write_spz(const GaussianScene&, const std::string& path, int) { refuse(path, "writing SPZ"); }
 GaussianScene read_sog(const std::string& path, int, SceneReadInfo&) { refuse(path, "reading SOG"); }

@@ -29,8 +29,8 @@ struct ColumnBinding {
 void reject_unsupported_variants(const PlyHeader& h, const std::string& path) {
   const PlyElementDecl* v = h.find_element("vertex");
   if (h.find_element("chunk") || (v && v->find("packed_position") >= 0))
-    throw InputError(path + ": compressed PLY (SuperSplat/PlayCanvas 'compressed.ply') is not supported yet; "
-                     "decompress it first, e.g. with @playcanvas/splat-transform");
+    throw InputError(path + ": a compressed PLY (SuperSplat/PlayCanvas 'compressed.ply'): read it with "
+                     "arap_gs.load_splats, which reads every splat format (load_ply reads the standard 3DGS PLY)");
   if (!v) throw InputError(path + ": PLY file has no 'vertex' element");
   for (const auto& e : h.elements)
     if (e.name != "vertex" && e.count > 0)
