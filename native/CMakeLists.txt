@@ -65,8 +65,9 @@ find_library(ARAPGS_WEBP_STATIC NAMES libwebp.a REQUIRED)
 find_library(ARAPGS_SHARPYUV_STATIC NAMES libsharpyuv.a)
 find_library(ARAPGS_MINIZIP_STATIC NAMES libminizip.a REQUIRED)
 find_package(ZLIB REQUIRED)
+# SPZ's rotated coordinate systems turn the SH with deform/sh_rotation.
 target_link_libraries(arapgs_formats PUBLIC arapgs_io arapgs_core
-                      PRIVATE ${ARAPGS_MINIZIP_STATIC} ${ARAPGS_WEBP_STATIC} ${ARAPGS_ZSTD_STATIC} ZLIB::ZLIB)
+                      PRIVATE arapgs_deform ${ARAPGS_MINIZIP_STATIC} ${ARAPGS_WEBP_STATIC} ${ARAPGS_ZSTD_STATIC} ZLIB::ZLIB)
 # The readers and writers must agree bit for bit with splat-transform (JavaScript rounds
 # every multiply and every add): no fused multiply-adds in this area, although the build
 # targets x86-64-v3, which has FMA, and GCC fuses across statements by default.

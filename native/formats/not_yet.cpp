@@ -9,8 +9,6 @@ namespace {
 }
 }  // namespace
 
-GaussianScene read_spz(const std::string& path, SceneReadInfo&) { refuse(path, "reading SPZ"); }
-void write_spz(const GaussianScene&, const std::string& path, int) { refuse(path, "writing SPZ"); }
 GaussianScene read_sog(const std::string& path, int, SceneReadInfo&) { refuse(path, "reading SOG"); }
 void write_sog(const GaussianScene&, const std::string& path) { refuse(path, "writing SOG"); }
 
