@@ -190,6 +190,34 @@ def window_results(tmp_path, addon_zip, script, out, *args, timeout):
 
 
 @needs_xvfb
+def test_saving_and_opening_files_while_a_refinement_runs_loses_nothing(tmp_path, addon_zip):
+    """A file saved while Refine runs holds the whole unrefined splat; opening a file while it runs
+    stops the job (no worker thread left, state "cancelled") and nothing writes into the opened
+    splat afterwards. The saved files, read back by another Blender, hold every attribute and
+    handle exactly as before the refinement."""
+    import numpy as np
+
+    results = window_results(tmp_path, addon_zip, "window_refine_files.py", tmp_path / "files", timeout=300)
+    assert results["steps"][-1] == "still_untouched"
+    assert results["refine_invoke"] == ["RUNNING_MODAL"]
+    assert results["state_while_saving"] == "running" and results["threads_while_saving"] == ["arap_gs refine"]
+    assert results["threads_before_open"] == ["arap_gs refine"]  # still running when the file was opened
+    assert results["during"] == results["deformed"]
+    assert results["threads_after_open"] == [] and results["state_after_open"] == "cancelled"
+    assert results["opened"] == results["opened_later"] == results["deformed"]
+    dumps = []
+    for name in ("deformed", "during"):
+        target = tmp_path / f"{name}.npz"
+        blender(tmp_path, "--factory-startup", results[f"{name}_file"], "--python", CHECKS / "dump_splats.py",
+                "--", target)
+        dumps.append(np.load(target))
+    deformed, during = dumps
+    assert sorted(deformed.files) == sorted(during.files) and any(k.endswith("/rest") for k in deformed.files)
+    for key in deformed.files:
+        np.testing.assert_array_equal(deformed[key], during[key], err_msg=key)
+
+
+@needs_xvfb
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
     results = window_results(tmp_path, addon_zip, "window_session.py", tmp_path / "window", timeout=240)

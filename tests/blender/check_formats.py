@@ -34,7 +34,14 @@ def test_import_gives_what_the_engine_reads(fresh, data, tmp_path, addon, fmt):
     obj = import_file(path, axis="NONE")
     assert obj.name == "scene" and sd.count(obj) == len(expected)
     np.testing.assert_array_equal(sd.positions(obj), expected.means)
-    assert sd.sh_count(obj) == expected.sh_degree
+    from arap_gs.blender.adapter import splat_object as so
+    held = so.scene_from_object(obj, keep_layout=False)
+    assert held.sh_degree == expected.sh_degree
+    for name in ("means", "f_dc", "f_rest", "opacity", "log_scales"):
+        np.testing.assert_array_equal(getattr(held, name), getattr(expected, name), err_msg=name)
+    # Blender 5.3's splats hold unit quaternions; the mesh storage keeps them as read.
+    unit = expected.rotations / np.linalg.norm(expected.rotations, axis=1, keepdims=True)
+    np.testing.assert_allclose(held.rotations, unit if sd.is_native(obj) else expected.rotations, atol=1e-6)
 
 
 @pytest.mark.parametrize("fmt", sorted(FORMATS))

@@ -39,10 +39,11 @@ def open_sidebar_tab(steps=3):
         window.event_simulate(type="WHEELDOWNMOUSE", value="PRESS", x=x, y=y, ctrl=True)
 
 
-def run_steps(steps, results, out):
+def run_steps(steps, results, out, persistent=False):
     """Runs ``steps`` [(delay before, function)] in order from a timer; a function returning
     False is called again a little later (it waits for something). Any exception ends the run
-    with ``results["error"]``."""
+    with ``results["error"]``. ``persistent``: the timer outlives opening another file (a step
+    that opens one)."""
     os.makedirs(out, exist_ok=True)
     results.setdefault("steps", [])
     state = {"i": 0, "t": time.monotonic()}
@@ -69,4 +70,4 @@ def run_steps(steps, results, out):
         state["t"] = time.monotonic()
         return finish() if state["i"] == len(steps) else 0.1
 
-    bpy.app.timers.register(tick, first_interval=0.5)
+    bpy.app.timers.register(tick, first_interval=0.5, persistent=persistent)

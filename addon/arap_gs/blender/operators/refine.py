@@ -89,6 +89,14 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         REFINE_STATES[self._splat_name] = state
         return self._conclude(context, state)
 
+    def cancel(self, context):
+        """Blender ends the operator without an event (a file is opened, the window closes): the job
+        stops and nothing is written back, so the .blend holds no half-refined splat."""
+        self._job.cancel()
+        self._job.wait()
+        self._finish(context)
+        REFINE_STATES[self._splat_name] = "cancelled"
+
     def _conclude(self, context, state):
         from ..adapter import splat_object as so
 
@@ -108,7 +116,8 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         wm = context.window_manager
         wm.event_timer_remove(self._timer)
         wm.progress_end()
-        context.workspace.status_text_set(None)
+        if context.workspace is not None:  # None while a file is being replaced (cancel)
+            context.workspace.status_text_set(None)
 
 
 CLASSES = (ARAPGS_OT_refine,)
