@@ -1,4 +1,4 @@
-"""Undo and redo across Deform, a live step and Reset restore every attribute bit for bit.
+"""Undo and redo across Deform, a live step, Refine and Reset restore every attribute bit for bit.
 
 In background mode operators push no undo steps of their own, so the checks push them
 where the interface would (after each operator) with ``bpy.ops.ed.undo_push``; the
@@ -124,3 +124,34 @@ def test_undo_and_redo_keep_live_mode_as_it_is(fresh, data):
     bpy.ops.wm.read_homefile(use_empty=True)
     from arap_gs.blender.ui_state import LIVE_OBJECTS
     assert not LIVE_OBJECTS and not live._pending
+
+
+def test_undo_and_redo_restore_refine_exactly(fresh, data, addon):
+    """Refine rewrites the moved Gaussians' attributes: Undo gives back the deformed
+    splat bit for bit, Redo the refined one, and Reset after Refine is exact too."""
+    from arap_gs.blender import api
+
+    name, drag = playbot_with_handles(data)
+    drag.location.x += 0.2
+    bpy.context.view_layer.update()
+    push("handles placed")
+    placed = snapshot(name)
+    api.deform(bpy.data.objects[name])
+    push("Deform")
+    deformed = snapshot(name)
+    api.refine(bpy.data.objects[name], "ORBIT", prior="none", iterations=8, size=48, orbit=4)
+    push("Refine")
+    refined = snapshot(name)
+    changed = [k for k in refined[0] if not np.array_equal(refined[0][k], deformed[0][k])]
+    assert any(k.startswith("f_dc") or k.startswith("radiance") for k in changed), changed
+    api.reset(bpy.data.objects[name])
+    push("Reset")
+    reset = snapshot(name)
+    for key, values in placed[0].items():
+        np.testing.assert_array_equal(reset[0][key], values, err_msg=key)
+    for expected in (refined, deformed, placed):
+        assert bpy.ops.ed.undo() == {"FINISHED"}
+        assert_same(snapshot(name), expected)
+    for expected in (deformed, refined, reset):
+        assert bpy.ops.ed.redo() == {"FINISHED"}
+        assert_same(snapshot(name), expected)

@@ -157,11 +157,13 @@ def new_rest(mesh, record, fields, name):
 
 
 def restore_rest(mesh, rest, record, fields):
-    """Copies what :func:`new_rest` kept back into ``mesh``."""
+    """Copies what :func:`new_rest` kept back into ``mesh`` (the named fields' columns that ``rest``
+    holds: a rest made by an older version holds fewer)."""
     n = len(mesh.vertices)
     write_positions(mesh, read_positions(rest))
     for column in columns_of_fields(record, fields):
-        write_attribute(mesh, column, "FLOAT", read_float_column(rest, column, n))
+        if rest.attributes.get(column) is not None:
+            write_attribute(mesh, column, "FLOAT", read_float_column(rest, column, n))
     refresh_display(mesh)
     mesh.update()
 

@@ -13,8 +13,10 @@ Frames: positions and every attribute are in the data's own axes (the object's l
 frame); an import axis conversion is the object's rotation.
 
 While an edit exists, the rest state lives in a second datablock of the same kind
-(``arap_gs.rest_mesh`` or ``arap_gs.rest_points``) holding the positions and the fields a
-deformation changes (:data:`DEFORMED`). No object uses it, so the depsgraph never copies
+(``arap_gs.rest_mesh`` or ``arap_gs.rest_points``) holding the positions and every field an
+edit changes (:data:`REST`: what a deformation or a refinement writes), so that Reset, and
+a Deform after a Refine, start from the Gaussians as they were before the edit (files made
+before the rest held colours and opacities keep theirs: a rest restores what it holds). No object uses it, so the depsgraph never copies
 or evaluates it: live updates pay only for the displayed data. It is saved with the
 .blend and restored by undo like any datablock.
 """
@@ -26,8 +28,10 @@ from .. import compat
 from . import mesh_splats, native_splats
 
 # The Scene fields each kind of write changes.
-DEFORMED = ("means", "normals", "f_rest", "log_scales", "rotations")
 REFINED = ("means", "f_dc", "f_rest", "opacity", "log_scales", "rotations")
+# What the rest copy holds and a full Deform writes back: a Deform solved from the rest also
+# puts back the colours and opacities a Refine of an earlier edit changed.
+REST = ("means", "normals", "f_dc", "f_rest", "opacity", "log_scales", "rotations")
 POSITIONS = ("means",)
 REST_SUFFIX = ".arapgs_rest"
 
@@ -117,7 +121,7 @@ def write_scene(obj, scene, fields):
 
 
 def write_deformed_scene(obj, scene, positions_only=False):
-    write_scene(obj, scene, POSITIONS if positions_only else DEFORMED)
+    write_scene(obj, scene, POSITIONS if positions_only else REST)
 
 
 def write_refined(obj, scene):
@@ -148,7 +152,7 @@ def ensure_rest_copies(obj):
     if has_rest_copies(obj):
         return
     store = storage(obj)
-    rest = store.new_rest(obj.data, record(obj), DEFORMED, obj.data.name + REST_SUFFIX)
+    rest = store.new_rest(obj.data, record(obj), REST, obj.data.name + REST_SUFFIX)
     setattr(settings(obj), _rest_property(obj), rest)
 
 
@@ -158,7 +162,7 @@ def restore_rest(obj):
     if rest is None:
         return False
     store = storage(obj)
-    store.restore_rest(obj.data, rest, record(obj), DEFORMED)
+    store.restore_rest(obj.data, rest, record(obj), REST)
     setattr(settings(obj), _rest_property(obj), None)
     if rest.users == 0:  # another object (a duplicate) may still use the same rest
         store.remove_data(rest)
