@@ -72,6 +72,7 @@ target_link_libraries(arapgs_formats PUBLIC arapgs_io arapgs_core
 # every multiply and every add): no fused multiply-adds in this area, although the build
 # targets x86-64-v3, which has FMA, and GCC fuses across statements by default.
 target_compile_options(arapgs_formats PRIVATE -ffp-contract=off)
+target_link_libraries(arapgs_formats PRIVATE nlohmann_json::nlohmann_json)
 if(ARAPGS_SHARPYUV_STATIC)
   target_link_libraries(arapgs_formats PRIVATE ${ARAPGS_SHARPYUV_STATIC})
 endif()

@@ -78,8 +78,8 @@ SceneFormat parse_scene_format(const std::string& name, const std::string& what)
 
 SceneFormat detect_scene_format(const std::string& path) {
   if (is_directory(path)) {
-    if (is_regular_file(path + "/meta.json")) return SceneFormat::Sog;
-    throw InputError(path + ": a folder without meta.json is not a SOG scene");
+    if (is_regular_file(path + "/meta.json") || is_regular_file(path + "/lod-meta.json")) return SceneFormat::Sog;
+    throw InputError(path + ": a folder without meta.json or lod-meta.json is not a SOG scene");
   }
   long long size = 0;
   const std::string head = head_of(path, 1 << 16, &size);

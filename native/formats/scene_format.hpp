@@ -23,7 +23,7 @@ SceneFormat parse_scene_format(const std::string& name, const std::string& what)
 
 // The format of an existing file or folder, from its contents: "ply\n" then a
 // chunk element means compressed PLY, gzip or "NGSP" means SPZ, a zip or a folder
-// holding meta.json (or meta.json itself) means SOG, and a size that is a multiple
+// holding meta.json or lod-meta.json (or either file itself) means SOG, and a size that is a multiple
 // of 32 bytes with a ".splat" name means .splat (that format has no magic).
 // Throws InputError naming the path when nothing matches.
 SceneFormat detect_scene_format(const std::string& path);
