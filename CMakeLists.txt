@@ -29,6 +29,28 @@ option(ARAPGS_BUILD_TESTS "Build the C++ unit tests" ON)
 # (native/CMakeLists.txt, docs/platforms.md). OFF: the system's libgomp is used.
 option(ARAPGS_BUNDLE_OPENMP "Copy the compiler's libgomp.so.1 next to the _core module" ON)
 
+# Checking builds, each in a build folder of its own (never the one setup.sh makes):
+# ARAPGS_FUZZ builds the libFuzzer harnesses of fuzz/ (clang++; scripts/fuzz.sh);
+# ARAPGS_SANITIZE instruments the engine, _core and the C++ tests with the named
+# sanitizers, "address,undefined" or "thread" (scripts/sanitize.sh). Both turn any
+# undefined behaviour into an abort, so it cannot pass unnoticed, and keep frame
+# pointers for the reports' stacks. _core is then an ordinary module (no static C++
+# runtime, no version script; native/CMakeLists.txt), loaded with the sanitizer's
+# runtime preloaded.
+option(ARAPGS_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang++ only)" OFF)
+set(ARAPGS_SANITIZE "" CACHE STRING "Sanitizers for the engine and the C++ tests (address,undefined or thread)")
+if(ARAPGS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ARAPGS_FUZZ needs clang++ (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+elseif(ARAPGS_SANITIZE)
+  add_compile_options(-fsanitize=${ARAPGS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${ARAPGS_SANITIZE})
+endif()
+
 # Where the compiled Python modules go: inside the package, next to __init__.py.
 set(ARAPGS_PACKAGE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/addon/arap_gs" CACHE PATH
     "Folder the Python extension modules are written to")
@@ -41,3 +63,6 @@ find_package(nlohmann_json 3 REQUIRED)
 
 enable_testing()
 add_subdirectory(native)
+if(ARAPGS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

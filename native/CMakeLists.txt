@@ -102,7 +102,11 @@ set_target_properties(_core PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
   LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
-arapgs_portable_module(_core)
+# A sanitizer or fuzzing build loads _core next to the sanitizer's runtime, which a
+# static C++ runtime and a hidden operator new would bypass: it stays an ordinary module.
+if(NOT ARAPGS_SANITIZE AND NOT ARAPGS_FUZZ)
+  arapgs_portable_module(_core)
+endif()
 
 # Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared
 # libraries would otherwise load with every `import arap_gs._core`.
@@ -119,7 +123,7 @@ if(ARAPGS_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   file(GLOB _test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(arapgs_native_tests ${_test_sources})
-  target_link_libraries(arapgs_native_tests PRIVATE arapgs_deform arapgs_io arapgs_spatial arapgs_core
+  target_link_libraries(arapgs_native_tests PRIVATE arapgs_deform arapgs_render arapgs_io arapgs_spatial arapgs_core
                         GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(arapgs_native_tests)

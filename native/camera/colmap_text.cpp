@@ -18,9 +18,12 @@ ColmapCameraEntry parse_camera_line(const TextLines& in, const std::string& line
   const ColmapCameraModel* model = find_colmap_model(c.model);
   if (!model)
     in.fail("unknown camera model '" + c.model + "' (known: " + known_colmap_models() + ")");
-  c.width = static_cast<int>(in.to_int(t[2], "WIDTH"));
-  c.height = static_cast<int>(in.to_int(t[3], "HEIGHT"));
-  if (c.width <= 0 || c.height <= 0) in.fail("image size must be positive, got " + line);
+  // Checked before narrowing to int, where 2^40 + 64 would become a plausible 64.
+  const int64_t width = in.to_int(t[2], "WIDTH"), height = in.to_int(t[3], "HEIGHT");
+  if (width <= 0 || height <= 0) in.fail("image size must be positive, got " + line);
+  if (width > (1 << 20) || height > (1 << 20)) in.fail("implausible image size, got " + line);
+  c.width = static_cast<int>(width);
+  c.height = static_cast<int>(height);
   if (int(t.size()) - 4 != model->num_params)
     in.fail(c.model + " has " + std::to_string(model->num_params) + " parameters (" + model->params +
             "), got " + std::to_string(t.size() - 4));

@@ -25,7 +25,7 @@ Json read_json_file(const std::string& path) {
   if (!in) throw InputError(path + ": cannot open file");
   try {
     return Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(path + ": malformed JSON: " + without_exception_tag(e.what()));
   }
 }

@@ -114,7 +114,7 @@ std::vector<Handle> parse_handle_list(const json& j, const std::string& where) {
 json parse_text(const std::string& text, const std::string& source) {
   try {
     return json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(source + ": not valid JSON (" + e.what() + ")");
   }
 }

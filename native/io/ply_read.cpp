@@ -96,7 +96,8 @@ std::vector<ColumnBinding> bind_columns(const PlyElementDecl& v, GaussianScene& 
     offset += scalar_size(p.type);
     if (auto slot = standard_slot(p.name)) {
       const int width = attribute_width(scene, slot->attribute);
-      c.dst = reinterpret_cast<uint8_t*>(attribute_data(scene, slot->attribute) + slot->component);
+      // An empty scene's arrays are null, and offsetting a null pointer is undefined.
+      if (scene.count > 0) c.dst = reinterpret_cast<uint8_t*>(attribute_data(scene, slot->attribute) + slot->component);
       c.dst_stride = sizeof(float) * static_cast<size_t>(width);
       c.to_float = true;
     } else {

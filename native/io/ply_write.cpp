@@ -57,7 +57,8 @@ std::vector<OutputColumn> output_columns(const GaussianScene& s, bool keep_layou
   for (const auto& p : props) {
     OutputColumn c{p.name, p.type, nullptr, 0, false};
     if (auto slot = standard_slot(p.name)) {
-      c.src = reinterpret_cast<const uint8_t*>(attribute_data(s, slot->attribute) + slot->component);
+      // An empty scene's arrays are null, and offsetting a null pointer is undefined.
+      if (s.count > 0) c.src = reinterpret_cast<const uint8_t*>(attribute_data(s, slot->attribute) + slot->component);
       c.src_stride = sizeof(float) * attribute_width(s, slot->attribute);
       c.from_float = true;
     } else {

@@ -1,6 +1,9 @@
 // Reading a TensorFlow.js layers-model (model.json + weight shards).
 #include "refine/priors/keras_model.hpp"
 
+#include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -32,22 +35,38 @@ std::string read_whole_file(const std::string& path, const std::string& what) {
   throw InputError(path + ": layer '" + layer + "': " + why);
 }
 
+// An integer of the file, checked before conversion: nlohmann's get<int>() of a
+// fraction or of a number beyond int is undefined behaviour.
+// `where` names the file and the layer or weight.
+int int_value(const json& v, const std::string& where, const std::string& key) {
+  if (!v.is_number_integer() || v.get<int64_t>() < INT32_MIN || v.get<int64_t>() > INT32_MAX)
+    throw InputError(where + ": " + key + " must be an integer, got " + v.dump());
+  return static_cast<int>(v.get<int64_t>());
+}
+
+std::string layer_where(const std::string& path, const std::string& layer) { return path + ": layer '" + layer + "'"; }
+
+int int_config(const json& config, const char* key, int fallback, const std::string& path, const std::string& layer) {
+  return config.contains(key) ? int_value(config.at(key), layer_where(path, layer), key) : fallback;
+}
+
 // A config entry that must be the pair [v, v] (kernel_size, size, strides, ...).
 std::pair<int, int> int_pair(const json& config, const char* key, const std::string& path,
                              const std::string& layer) {
   const json& v = config.at(key);
   if (!v.is_array() || v.size() != 2) fail(path, layer, std::string(key) + " must be a pair");
-  return {v[0].get<int>(), v[1].get<int>()};
+  return {int_value(v[0], layer_where(path, layer), key), int_value(v[1], layer_where(path, layer), key)};
 }
 
 void parse_conv2d(const json& c, KerasLayer& l, const std::string& path) {
-  l.filters = c.at("filters").get<int>();
+  l.filters = int_value(c.at("filters"), layer_where(path, l.name), "filters");
   std::tie(l.kernel_h, l.kernel_w) = int_pair(c, "kernel_size", path, l.name);
+  if (l.filters < 1 || l.kernel_h < 1 || l.kernel_w < 1) fail(path, l.name, "filters and kernel_size must be positive");
   if (int_pair(c, "strides", path, l.name) != std::pair<int, int>{1, 1})
     fail(path, l.name, "only strides [1, 1] are supported");
   if (c.contains("dilation_rate") && int_pair(c, "dilation_rate", path, l.name) != std::pair<int, int>{1, 1})
     fail(path, l.name, "only dilation_rate [1, 1] is supported");
-  if (c.value("groups", 1) != 1) fail(path, l.name, "only groups = 1 is supported");
+  if (int_config(c, "groups", 1, path, l.name) != 1) fail(path, l.name, "only groups = 1 is supported");
   if (c.value("data_format", std::string("channels_last")) != "channels_last")
     fail(path, l.name, "only data_format 'channels_last' is supported");
   const std::string padding = c.at("padding").get<std::string>();
@@ -67,7 +86,7 @@ void parse_config(const json& c, KerasLayer& l, const std::string& path) {
   } else if (k == "Activation") {
     l.activation = c.at("activation").get<std::string>();
   } else if (k == "Concatenate") {
-    l.axis = c.value("axis", -1);
+    l.axis = int_config(c, "axis", -1, path, l.name);
     if (l.axis != 3 && l.axis != -1) fail(path, l.name, "only concatenation along channels (axis 3/-1) is supported");
   } else if (k == "UpSampling2D") {
     const auto size = int_pair(c, "size", path, l.name);
@@ -80,8 +99,11 @@ void parse_config(const json& c, KerasLayer& l, const std::string& path) {
     if (c.contains("beta") && c.at("beta").get<double>() != 0.2)
       fail(path, l.name, "MultiplyBeta with beta != 0.2 differs from UpscalerJS's layer");
   } else if (k.rfind("PixelShuffle", 0) == 0 && k.size() > 13 && k.back() == 'x') {
-    l.factor = std::stoi(k.substr(12, k.size() - 13));
-    if (c.contains("scale") && c.at("scale").get<int>() != l.factor)
+    const std::string digits = k.substr(12, k.size() - 13);
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), l.factor);
+    if (ec != std::errc() || end != digits.data() + digits.size() || l.factor < 1 || l.factor > 16)
+      fail(path, l.name, "unsupported layer class '" + k + "' (PixelShuffle<k>x with k from 1 to 16)");
+    if (int_config(c, "scale", l.factor, path, l.name) != l.factor)
       fail(path, l.name, "config scale disagrees with the class name " + k);
     l.class_name = "PixelShuffle";
   } else {
@@ -97,7 +119,8 @@ std::vector<std::string> parse_inbound(const json& nodes, const std::string& pat
   if (nodes.empty()) return inputs;
   if (nodes.size() != 1) fail(path, layer, "layers called more than once (shared layers) are not supported");
   for (const json& ref : nodes[0]) {
-    if (ref.at(1).get<int>() != 0 || ref.at(2).get<int>() != 0)
+    if (int_value(ref.at(1), layer_where(path, layer), "node_index") != 0 ||
+        int_value(ref.at(2), layer_where(path, layer), "tensor_index") != 0)
       fail(path, layer, "references to secondary outputs are not supported");
     inputs.push_back(ref.at(0).get<std::string>());
   }
@@ -160,8 +183,13 @@ void read_weights(const json& manifest, KerasModel& m) {
         throw InputError(m.path + ": weight '" + name + "' is not plain float32 (quantised models are not supported)");
       KerasWeight kw;
       size_t count = 1;
-      for (const json& d : w.at("shape")) kw.shape.push_back(d.get<int>()), count *= kw.shape.back();
-      if (offset + 4 * count > bytes.size())
+      for (const json& d : w.at("shape")) {
+        kw.shape.push_back(int_value(d, m.path + ": weight '" + name + "'", "shape"));
+        if (kw.shape.back() < 0) throw InputError(m.path + ": weight '" + name + "': shape has a negative dimension");
+        // Bounded by the shards at every step, so the product cannot overflow.
+        count = kw.shape.back() == 0 ? 0 : std::min(count, bytes.size() / 4 + 1) * size_t(kw.shape.back());
+      }
+      if (count > (bytes.size() - offset) / 4)
         throw InputError(m.path + ": weight shards are shorter than the manifest says (truncated download?)");
       kw.values.resize(count);
       std::memcpy(kw.values.data(), bytes.data() + offset, 4 * count);

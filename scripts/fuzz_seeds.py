@@ -1,0 +1,244 @@
+"""Seed corpora for the fuzz harnesses (fuzz/), written into a cache folder.
+
+Usage: fuzz_seeds.py OUT_DIR [DATA_DIR] [MODEL_CACHE]
+
+Writes OUT_DIR/<harness>/seeds/*: small files cut from the third-party test data
+(DATA_DIR, ../shared/data: the PLY scenes to a few rows, the COLMAP model and the
+camera JSON files to a few entries, as the real files start), from the ESRGAN
+model.json files in MODEL_CACHE when they are there, and small generated ones that
+reach the branches the real files do not (ASCII and big-endian PLY, lists, tracks
+and 2D points, binary COLMAP, each recipe key, the splat formats' magic bytes).
+Nothing here goes into the repository: the seeds are made again on every run.
+"""
+
+import gzip
+import json
+import pathlib
+import struct
+import sys
+import zipfile
+import io
+
+SEPARATOR = b"\n%%arapgs-next-file%%\n"  # fuzz/fuzz_harness.hpp kFileSeparator
+SCENE_NAME_BYTE = {"ply": 0, "splat": 1, "spz": 2, "sog": 3, "compressed.ply": 4}  # fuzz_scene_file.cpp
+TYPE_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2, "int16": 2, "uint16": 2,
+              "int": 4, "uint": 4, "int32": 4, "uint32": 4, "float": 4, "float32": 4, "double": 8, "float64": 8}
+
+
+def ply_header(data):
+    """(header lines, data offset, [(element, count, row bytes)]) of a binary PLY."""
+    end = data.index(b"end_header\n") + len(b"end_header\n")
+    lines = data[:end].decode("ascii").splitlines()
+    elements = []
+    for line in lines:
+        w = line.split()
+        if w and w[0] == "element":
+            elements.append([w[1], int(w[2]), 0])
+        elif w and w[0] == "property":
+            elements[-1][2] += TYPE_SIZES[w[1]]
+    return lines, end, elements
+
+
+def cut_ply(data, rows):
+    """The PLY with every element cut to at most `rows` rows (its header rewritten to match)."""
+    lines, offset, elements = ply_header(data)
+    body, out_lines, e = b"", [], 0
+    for line in lines:
+        w = line.split()
+        if w and w[0] == "element":
+            name, count, _ = elements[e]
+            line = f"element {name} {min(count, rows.get(name, rows['*']))}"
+            e += 1
+        out_lines.append(line)
+    for name, count, row in elements:
+        keep = min(count, rows.get(name, rows["*"]))
+        body += data[offset:offset + keep * row]
+        offset += count * row
+    return ("\n".join(out_lines) + "\n").encode("ascii") + body
+
+
+def standard_ply(rows, degree=0, fmt="binary_little_endian", normals=False, extra=None):
+    names = ["x", "y", "z"] + (["nx", "ny", "nz"] if normals else []) + ["f_dc_0", "f_dc_1", "f_dc_2"]
+    names += [f"f_rest_{i}" for i in range((0, 9, 24, 45)[degree])]
+    names += ["opacity", "scale_0", "scale_1", "scale_2", "rot_0", "rot_1", "rot_2", "rot_3"]
+    header = ["ply", f"format {fmt} 1.0", "comment generated seed", f"element vertex {rows}"]
+    header += [f"property float {n}" for n in names]
+    if extra:
+        header.append(f"property {extra} extra_value")
+    header.append("end_header")
+    values = [[0.1 * (i + 1) + 0.01 * j for j in range(len(names))] for i in range(rows)]
+    head = ("\n".join(header) + "\n").encode("ascii")
+    if fmt == "ascii":
+        text = "".join(" ".join(f"{v:g}" for v in row) + (" 7" if extra else "") + "\n" for row in values)
+        return head + text.encode("ascii")
+    order = "<" if fmt == "binary_little_endian" else ">"
+    body = b""
+    for row in values:
+        body += struct.pack(order + "f" * len(row), *row)
+        if extra:
+            body += struct.pack(order + {"uchar": "B", "int": "i", "double": "d"}[extra], 7)
+    return head + body
+
+
+def ply_seeds(data_dir):
+    seeds = {}
+    for path in sorted(data_dir.glob("*/*.ply")):
+        raw = path.read_bytes()
+        seeds[path.stem + ".ply"] = cut_ply(raw, {"chunk": 1, "vertex": 256, "*": 4} if "compressed" in path.name
+                                            else {"*": 4})
+    seeds["ascii.ply"] = standard_ply(3, fmt="ascii", extra="uchar")
+    seeds["big_endian_sh1.ply"] = standard_ply(2, degree=1, fmt="binary_big_endian", normals=True)
+    seeds["sh3_extra.ply"] = standard_ply(2, degree=3, extra="double")
+    seeds["empty.ply"] = standard_ply(0)
+    seeds["list_face.ply"] = (b"ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n"
+                              b"element face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n")
+    return seeds
+
+
+def spz_payload(points, degree, version):
+    header = struct.pack("<IIIBBBB", 0x5053474E, version, points, degree, 12, 0, 0)
+    per_point = 9 + 1 + 3 + 3 + (4 if version >= 3 else 3) + 3 * (0, 3, 8, 15)[degree]
+    return header + bytes((7 * i) % 251 for i in range(points * per_point))
+
+
+def scene_seeds(data_dir):
+    seeds = {}
+    for name, raw in ply_seeds(data_dir).items():
+        kind = "compressed.ply" if b"element chunk" in raw[:4096] else "ply"
+        seeds[name] = bytes([SCENE_NAME_BYTE[kind]]) + raw
+    seeds["four.splat"] = bytes([SCENE_NAME_BYTE["splat"]]) + b"".join(
+        struct.pack("<3f3f4B4B", i, -i, 0.5 * i, 0.1, 0.2, 0.3, 200, 100, 50, 255, 128, 255, 128, 128)
+        for i in range(4))
+    for version in (1, 2, 3):
+        seeds[f"v{version}.spz"] = bytes([SCENE_NAME_BYTE["spz"]]) + gzip.compress(spz_payload(3, 1, version))
+    # SPZ v4: "NGSP" header followed by zstd streams; a zstd frame's magic starts the body.
+    seeds["v4.spz"] = bytes([SCENE_NAME_BYTE["spz"]]) + struct.pack("<IIIBBBB", 0x5053474E, 4, 3, 0, 12, 0, 0) + \
+        b"\x28\xb5\x2f\xfd" + bytes(16)
+    meta = {"version": 2, "count": 2, "means": {"mins": [0, 0, 0], "maxs": [1, 1, 1], "files": ["means_l.webp",
+                                                                                              "means_u.webp"]},
+            "scales": {"codebook": [0.0] * 256, "files": ["scales.webp"]}, "quats": {"files": ["quats.webp"]},
+            "sh0": {"codebook": [0.0] * 256, "files": ["sh0.webp"]}}
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("meta.json", json.dumps(meta))
+        z.writestr("means_l.webp", b"RIFF\x1a\x00\x00\x00WEBPVP8L\x0d\x00\x00\x00\x2f\x01\x00\x00\x00")
+    seeds["meta.sog"] = bytes([SCENE_NAME_BYTE["sog"]]) + buffer.getvalue()
+    return seeds
+
+
+def recipe_seeds():
+    full = {"nodes": 512, "k": 8, "k_interp": 4, "iterations": 5, "seed": 3, "weights": "uniform",
+            "interpolation": "paper", "temperature": 0.5, "tolerance": 0.001, "rotation_fit": "svd", "start": "rest",
+            "free_pieces": "follow", "region": {"box_min": [-1, -1, -1], "box_max": [1, 1, 1]},
+            "handles": [{"kind": "drag", "center": [0, 0, 0], "radius": 0.1, "translate": [0, 0.2, 0],
+                         "rotate": {"axis": [0, 0, 1], "degrees": 30}, "scale": [1, 1, 1.5]},
+                        {"kind": "drag", "center": [1, 0, 0], "radius": 0.2,
+                         "rotate": {"quaternion": [1, 0, 0, 0]}},
+                        {"kind": "anchor", "center": [0, 1, 0], "radius": 0.3, "name": "base"}]}
+    return {"full.json": json.dumps(full, indent=1).encode(), "empty.json": b"{}",
+            "handles_only.json": json.dumps({"handles": full["handles"][:1]}).encode(),
+            "region_null.json": b'{"region": null, "interpolation": "affine", "weights": "gaussian"}'}
+
+
+def colmap_text_seeds(data_dir):
+    model = data_dir / "snowmiku" / "sparse_8" / "0"
+    seeds = {}
+    if model.is_dir():
+        cameras = (model / "cameras.txt").read_bytes()
+        images = b"".join((model / "images.txt").read_bytes().splitlines(keepends=True)[:16])
+        points = b"".join((model / "points3D.txt").read_bytes().splitlines(keepends=True)[:24])
+        seeds["snowmiku.txt"] = SEPARATOR.join([cameras, images, points])
+    cameras = (b"# Camera list\n1 PINHOLE 64 48 50 50 32 24\n2 OPENCV 64 48 50 51 32 24 0.01 -0.02 0.001 0\n"
+               b"3 SIMPLE_RADIAL 32 32 40 16 16 0.03\n")
+    images = (b"# Image list\n1 1 0 0 0 0 0 0 1 a.png\n10 20 2 30.5 0.7 5 -1\n"
+              b"2 0.7071 0 0.7071 0 1 2 3 2 with space.jpg\n1.5 2.5 -1\n")
+    points = b"# 3D points\n5 0 0 3 255 128 0 0.5 1 0 2 0\n6 1 1 4 0 0 0 1.25\n"
+    seeds["tracks.txt"] = SEPARATOR.join([cameras, images, points])
+    return seeds
+
+
+def colmap_binary_seeds():
+    cameras = struct.pack("<Q", 2)
+    cameras += struct.pack("<iiQQ4d", 1, 1, 64, 48, 50, 50, 32, 24)
+    cameras += struct.pack("<iiQQ8d", 2, 4, 64, 48, 50, 51, 32, 24, 0.01, -0.02, 0.001, 0)
+    images = struct.pack("<Q", 2)
+    images += struct.pack("<i4d3di", 1, 1, 0, 0, 0, 0, 0, 1, 1) + b"a.png\0" + struct.pack("<Q", 2)
+    images += struct.pack("<ddq", 10, 20, 5) + struct.pack("<ddq", 30.5, 0.7, -1)
+    images += struct.pack("<i4d3di", 2, 0.7071, 0, 0.7071, 0, 1, 2, 3, 2) + b"b.jpg\0" + struct.pack("<Q", 0)
+    points = struct.pack("<Q", 2)
+    points += struct.pack("<Q3d3Bd", 5, 0, 0, 3, 255, 128, 0, 0.5) + struct.pack("<Q", 2)
+    points += struct.pack("<ii", 1, 0) + struct.pack("<ii", 2, 0)
+    points += struct.pack("<Q3d3Bd", 6, 1, 1, 4, 0, 0, 0, 1.25) + struct.pack("<Q", 0)
+    return {"model.bin": SEPARATOR.join([cameras, images, points])}
+
+
+def camera_json_seeds(data_dir):
+    seeds = {}
+    snow = data_dir / "snowmiku"
+    for name, byte, cut in (("transforms_input_8.json", 0, lambda d: {**d, "frames": d["frames"][:3]}),
+                            ("cameras_fullres_3dgs.json", 1, lambda d: d[:3])):
+        if (snow / name).exists():
+            seeds[name] = bytes([byte]) + json.dumps(cut(json.loads((snow / name).read_text()))).encode()
+    frame = {"file_path": "./images/r_0", "transform_matrix": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 4], [0, 0, 0, 1]]}
+    seeds["blender_nerf.json"] = b"\0" + json.dumps({"camera_angle_x": 0.69, "w": 80, "h": 60,
+                                                      "frames": [frame]}).encode()
+    seeds["nerfstudio.json"] = b"\0" + json.dumps({"camera_model": "OPENCV", "fl_x": 50, "fl_y": 51, "cx": 40,
+                                                    "cy": 30, "w": 80, "h": 60, "k1": 0.01, "k2": 0, "p1": 0,
+                                                    "p2": 0.001, "frames": [{**frame, "fl_x": 49}]}).encode()
+    seeds["gs_cameras.json"] = b"\1" + json.dumps([{"id": 0, "img_name": "0001", "width": 80, "height": 60,
+                                                     "position": [0, 0, -4],
+                                                     "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                                                     "fx": 50, "fy": 50}]).encode()
+    return seeds
+
+
+def keras_seeds(model_cache):
+    def layer(cls, name, inbound, **config):
+        return {"class_name": cls, "config": {"name": name, **config},
+                "inbound_nodes": [[[i, 0, 0, {}] for i in inbound]] if inbound else []}
+    layers = [layer("InputLayer", "input", []),
+              layer("Conv2D", "conv", ["input"], filters=1, kernel_size=[3, 3], strides=[1, 1], padding="same",
+                    use_bias=True, activation="relu", dilation_rate=[1, 1]),
+              layer("MultiplyBeta", "beta", ["conv"]),
+              layer("Add", "add", ["conv", "beta"]),
+              layer("Concatenate", "cat", ["add", "conv"], axis=-1),
+              layer("UpSampling2D", "up", ["cat"], size=[2, 2], interpolation="nearest"),
+              layer("Activation", "act", ["up"], activation="linear"),
+              layer("PixelShuffle2x", "ps", ["act"], scale=2)]
+    model = {"format": "layers-model", "modelTopology": {"model_config": {"class_name": "Functional", "config": {
+        "layers": layers, "input_layers": [["input", 0, 0]], "output_layers": [["ps", 0, 0]]}}},
+        "weightsManifest": [{"paths": ["group1-shard1of1.bin"], "weights": [
+            {"name": "conv/kernel", "shape": [3, 3, 1, 1], "dtype": "float32"},
+            {"name": "conv/bias", "shape": [1], "dtype": "float32"}]}]}
+    shard = struct.pack("<10f", *[0.1 * i for i in range(10)])
+    seeds = {"tiny.json": json.dumps(model).encode() + SEPARATOR + shard}
+    for path in sorted(model_cache.glob("esrgan-*/models/x*/model.json"))[:3]:
+        # The real topology with an empty shard: the manifest check refuses it, after the topology is read.
+        seeds[f"{path.parts[-4]}-{path.parts[-2]}.json"] = path.read_bytes() + SEPARATOR
+    return seeds
+
+
+def main():
+    out = pathlib.Path(sys.argv[1])
+    data_dir = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else pathlib.Path(__file__).resolve().parents[2] / \
+        "shared" / "data"
+    model_cache = pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else pathlib.Path(".cache/models")
+    ply = ply_seeds(data_dir)
+    corpora = {
+        "fuzz_ply_header": ply, "fuzz_ply": ply, "fuzz_scene_file": scene_seeds(data_dir),
+        "fuzz_recipe": recipe_seeds(), "fuzz_colmap_text": colmap_text_seeds(data_dir),
+        "fuzz_colmap_binary": colmap_binary_seeds(), "fuzz_camera_json": camera_json_seeds(data_dir),
+        "fuzz_keras_model": keras_seeds(model_cache),
+    }
+    for harness, seeds in corpora.items():
+        folder = out / harness / "seeds"
+        folder.mkdir(parents=True, exist_ok=True)
+        for old in folder.iterdir():
+            old.unlink()
+        for name, data in seeds.items():
+            (folder / name).write_bytes(data)
+        print(f"{harness}: {len(seeds)} seeds", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
