@@ -185,8 +185,13 @@ using SearchParameters = nanoflann::SearchParams;
 // so the search prunes with its distance from the first node on.
 class NearestFrom {
  public:
+  // The result-set interface of nanoflann 1.4 (Debian 12) and 1.7 (Debian 13), which also
+  // names the types and sorts what it found (one result: nothing to sort).
+  using DistanceType = float;
+  using IndexType = uint32_t;
   NearestFrom(float dist, uint32_t index) : dist_(dist), index_(index) {}
   size_t size() const { return 1; }
+  void sort() {}
   bool full() const { return true; }
   bool addPoint(float dist, uint32_t index) {
     if (dist < dist_ || (dist == dist_ && index < index_)) {
