@@ -32,9 +32,14 @@ struct EntryInfo {
 };
 }  // namespace
 
+// Owns the open archive, so that it is closed also when the constructor throws (a
+// refused archive would otherwise leak its handle: the reader's destructor never runs).
 struct ZipReader::Impl {
   unzFile file = nullptr;
   std::map<std::string, EntryInfo> entries;
+  ~Impl() {
+    if (file) unzClose(file);
+  }
 };
 
 ZipReader::ZipReader(const std::string& path) : path_(path), impl_(std::make_unique<Impl>()) {
@@ -65,9 +70,7 @@ ZipReader::ZipReader(const std::string& path) : path_(path), impl_(std::make_uni
   }
 }
 
-ZipReader::~ZipReader() {
-  if (impl_->file) unzClose(impl_->file);
-}
+ZipReader::~ZipReader() = default;
 
 bool ZipReader::contains(const std::string& name) const { return impl_->entries.count(name) != 0; }
 
