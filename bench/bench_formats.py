@@ -65,10 +65,14 @@ def splat_transform():
     return tool
 
 
-def cli_seconds(tool, args, repeats):
+def cli_seconds(tool, args, repeats, timeout=None):
+    """Median seconds of a splat-transform run, or None when one run takes longer than ``timeout``."""
     def run():
-        subprocess.run([str(tool), "-q", "-w", *map(str, args)], check=True, capture_output=True)
-    return median_seconds(run, repeats)[0]
+        subprocess.run([str(tool), "-q", "-w", *map(str, args)], check=True, capture_output=True, timeout=timeout)
+    try:
+        return median_seconds(run, repeats)[0]
+    except subprocess.TimeoutExpired:
+        return None
 
 
 def main(argv=None):
@@ -76,6 +80,8 @@ def main(argv=None):
     p.add_argument("--out", default=str(ROOT / "bench" / "results" / "formats.json"))
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--count", type=int, default=1_000_000)
+    p.add_argument("--their-timeout", type=int, default=300,
+                   help="seconds splat-transform may take to write SOG before it is stopped (default 300)")
     args = p.parse_args(argv)
     tool = splat_transform()
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench_formats."))
@@ -99,13 +105,21 @@ def main(argv=None):
             case["read_ratio"] = their_read / t_read
             if their_options is not None:
                 theirs = work / ("theirs" + ending)
-                their_write = cli_seconds(tool, [*their_options, source, theirs], args.repeats) - their_source_read
-                case["splat_transform_write_s"] = their_write
-                case["write_ratio"] = their_write / t_write
-                case["splat_transform_bytes"] = os.path.getsize(theirs)
+                # Its SOG writer runs k-means on the CPU here (-g cpu): one run, with a time limit.
+                slow = name == "sog"
+                their = cli_seconds(tool, [*their_options, source, theirs], 1 if slow else args.repeats,
+                                    timeout=args.their_timeout if slow else None)
+                if their is None:
+                    case["splat_transform_write_s"] = f"> {args.their_timeout} s (stopped)"
+                    case["write_ratio"] = f"> {(args.their_timeout - their_source_read) / t_write:.0f}"
+                else:
+                    their_write = their - their_source_read
+                    case["splat_transform_write_s"] = their_write
+                    case["write_ratio"] = their_write / t_write
+                    case["splat_transform_bytes"] = os.path.getsize(theirs)
             cases.append(case)
             print(f"{name:15s} write {t_write:6.3f} s  read {t_read:6.3f} s  | splat-transform read "
-                  f"{their_read:6.3f} s" + (f" write {case['splat_transform_write_s']:6.3f} s"
+                  f"{their_read:6.3f} s" + (f" write {case['splat_transform_write_s']}"
                                             if their_options is not None else ""), flush=True)
         write_results(args.out, "splat formats: read and write, 1M Gaussians", cases,
                       {"scene": "fruit_drops_minimal.ply tiled (SH degree 3)",

@@ -57,7 +57,10 @@ arapgs_area(io)
 target_link_libraries(arapgs_io PUBLIC arapgs_core)
 # The compressed splat formats (native/formats): zstd, WebP and minizip are linked
 # from Debian's static archives (built position-independent), so _core asks nothing
-# new of the system; Debian's static zlib is not position-independent, so zlib is
+# new of the system (Debian 12's libzstd.a makes one PC-relative reference to a global
+# function, ZSTD_copySequencesToSeqStoreExplicitBlockDelim, which a shared object may
+# not make to a symbol it exports: _core exports only PyInit__core in every build, so
+# that function is local to it and the reference links); Debian's static zlib is not position-independent, so zlib is
 # linked as libz.so.1 and bundled next to the module like libgomp (docs/platforms.md).
 arapgs_area(formats)
 find_library(ARAPGS_ZSTD_STATIC NAMES libzstd.a REQUIRED)
@@ -106,6 +109,9 @@ set_target_properties(_core PROPERTIES
 # static C++ runtime and a hidden operator new would bypass: it stays an ordinary module.
 if(NOT ARAPGS_SANITIZE AND NOT ARAPGS_FUZZ)
   arapgs_portable_module(_core)
+else()
+  # Only PyInit__core exported, as in the portable build: see the note on libzstd.a above.
+  target_link_options(_core PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
 endif()
 
 # Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared

@@ -30,7 +30,8 @@ fi
 # that reads image files is left out.
 PYTEST_SUBSET=(tests/test_fuzz_regressions.py tests/test_ply_io.py tests/test_colmap_io.py tests/test_camera_json.py
                tests/test_knn.py tests/test_arap_solver.py tests/test_deform.py tests/test_sh_rotation.py
-               tests/test_render_forward.py tests/test_render_backward.py
+               tests/test_render_forward.py tests/test_render_backward.py tests/test_format_splat.py
+               tests/test_format_compressed_ply.py tests/test_format_spz.py tests/test_format_sog.py
                --deselect tests/test_camera_json.py::test_transforms_json_sizes_from_images_and_angle)
 
 configure() {  # configure <compiler> <sanitizers> [cmake args...]
@@ -66,6 +67,7 @@ case "$LANE" in
     (cd "$TREE" && LD_PRELOAD="$(gcc -print-file-name=libasan.so):$(gcc -print-file-name=libstdc++.so)" \
        ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
        ARAPGS_TEST_DATA="${ARAPGS_TEST_DATA:-$ROOT/../shared/data}" PYTHONDONTWRITEBYTECODE=1 \
+       ARAPGS_MODEL_CACHE="${ARAPGS_MODEL_CACHE:-$ROOT/.cache/models}" \
        /usr/bin/python3 -m pytest -q -p no:cacheprovider "${PYTEST_SUBSET[@]}" "$@")
     echo "sanitize.sh address: pytest subset took $((SECONDS - start)) s" >&2
     ;;

@@ -45,7 +45,8 @@ void def_attribute(py::class_<Scene, std::shared_ptr<Scene>>& cls, const char* n
         } else {
           check_shape(values, name, s.count, w);
         }
-        std::memcpy(attribute_data(s, attribute), values.data(), sizeof(float) * size_t(s.count) * size_t(w));
+        const size_t bytes = sizeof(float) * size_t(s.count) * size_t(w);
+        if (bytes) std::memcpy(attribute_data(s, attribute), values.data(), bytes);  // an empty array has no data
       },
       doc);
 }
