@@ -49,7 +49,8 @@ def fake_package(tmp_path, abis):
     for abi in abis:  # a real module, so that its libraries can be read
         for source in (ROOT / "addon" / "arap_gs").glob(f"_*.cpython-{abi}-x86_64-linux-gnu.so"):
             shutil.copyfile(source, package / source.name)
-    shutil.copyfile(ROOT / "addon" / "arap_gs" / "libgomp.so.1", package / "libgomp.so.1")
+    for bundled in ("libgomp.so.1", "libz.so.1"):
+        shutil.copyfile(ROOT / "addon" / "arap_gs" / bundled, package / bundled)
     return package
 
 
