@@ -491,3 +491,24 @@ def test_unknown_lod_level_in_a_damaged_set(tmp):
     lod_meta.write_text(json.dumps(meta))
     with pytest.raises(ValueError, match="climbs out with '..'"):
         arap_gs.load_splats(lod_meta)
+
+
+def test_a_scene_of_identical_copies_takes_the_large_palette_path_and_ends(tmp):
+    """20k Gaussians tiled from 4,721 (every SH vector repeated: the palette's tree k-means, used when
+    count x palette size passes 2^26, cannot split such clusters; it once recursed until the stack
+    overflowed). Copies of one vector decode to one palette entry."""
+    base = arap_gs.load_ply(data_file(SOURCES["fruit_drops"]))
+    reps = 5
+    n = len(base) * reps
+    tile = lambda a: np.tile(np.asarray(a), (reps,) + (1,) * (np.asarray(a).ndim - 1))  # noqa: E731
+    offsets = np.repeat(np.arange(reps)[:, None] * np.array([[3.0, 0, 0]]), len(base), axis=0)
+    scene = arap_gs.scene_from_arrays(tile(base.means) + offsets.astype(np.float32), tile(base.f_dc),
+                                      tile(base.opacity), tile(base.log_scales), tile(base.rotations),
+                                      f_rest=tile(base.f_rest))
+    arap_gs.save_splats(scene, tmp / "copies.sog")
+    back = arap_gs.load_splats(tmp / "copies.sog")
+    assert len(back) == n and back.sh_degree == 3
+    # Identical vectors have the same nearest entry: the copies add no distinct SH rows.
+    distinct_source = len(np.unique(np.asarray(base.f_rest), axis=0))
+    assert len(np.unique(np.asarray(back.f_rest), axis=0)) <= distinct_source
+    assert np.isfinite(back.f_rest).all()

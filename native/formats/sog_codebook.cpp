@@ -404,6 +404,19 @@ void tree_kmeans(const float* vectors, int dims, const std::vector<int64_t>& mem
   for (int64_t i = 0; i < n; ++i) child[cell[size_t(i)]].push_back(members[size_t(i)]);
   std::vector<int64_t> sizes;
   for (const auto& c : child) sizes.push_back(int64_t(c.size()));
+  if (*std::max_element(sizes.begin(), sizes.end()) == n) {
+    // The split cannot separate these members (identical vectors: a scene tiled from copies,
+    // flat SH): splitting again would never end. One k-means with at most kBranching entries
+    // serves them; the node's other entries repeat its first (unused, the palette keeps its size).
+    const int used = std::min(k, kBranching);
+    std::vector<uint32_t> local;
+    const std::vector<float> c = small_kmeans(vectors, members, dims, used, iterations, seed, local);
+    for (int e = 0; e < k; ++e)
+      std::copy(c.begin() + int64_t(e < used ? e : 0) * dims, c.begin() + int64_t(e < used ? e + 1 : 1) * dims,
+                centroids.begin() + (offset + e) * dims);
+    for (int64_t i = 0; i < n; ++i) labels[size_t(members[size_t(i)])] = uint32_t(offset + local[size_t(i)]);
+    return;
+  }
   const std::vector<int> share = share_entries(sizes, k);
   std::vector<int64_t> start(kBranching, offset);
   for (int c = 1; c < kBranching; ++c) start[size_t(c)] = start[size_t(c - 1)] + share[size_t(c - 1)];
