@@ -218,6 +218,27 @@ def test_saving_and_opening_files_while_a_refinement_runs_loses_nothing(tmp_path
 
 
 @needs_xvfb
+def test_two_refinements_at_once_both_work_and_edits_of_a_refining_splat_are_refused(tmp_path, addon_zip):
+    """Refine started on two objects at once: both run (a worker thread each) and give bit for bit
+    what each gives when refined alone. While they run, a second Refine, Deform, Reset and a live
+    step of a refining object are refused, from the operators and from the API, with a message
+    naming it, and nothing changes either splat before its refinement ends."""
+    results = window_results(tmp_path, addon_zip, "window_two_edits.py", tmp_path / "two", timeout=400)
+    assert results["steps"][-1] == "refine_each_alone"
+    assert results["invoke_Figure"] == results["invoke_Bar"] == ["RUNNING_MODAL"]
+    assert results["states_while_running"] == {"Figure": "running", "Bar": "running"}
+    assert results["threads_while_running"] == ["arap_gs refine", "arap_gs refine"]
+    for what, message in results["refusals"].items():
+        assert message is not None and "'Figure' is being refined" in message, (what, message)
+    assert results["digests_while_running"] == results["deformed"]
+    assert results["states_after"] == {"Figure": "finished", "Bar": "finished"} and results["threads_after"] == []
+    assert results["reopened"] == results["deformed"]
+    for name in ("Figure", "Bar"):
+        assert results["concurrent"][name] != results["deformed"][name]  # the refinement changed it
+        assert results["concurrent"][name] == results["alone"][name], name
+
+
+@needs_xvfb
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
     results = window_results(tmp_path, addon_zip, "window_session.py", tmp_path / "window", timeout=240)

@@ -225,6 +225,16 @@ def write_recipe(splat, filepath):
     return filepath
 
 
+def _editable(splat):
+    """The splat, or ValueError when a Refine of it runs (its result would overwrite the edit)."""
+    from .ui_state import refusal_while_refining
+
+    refusal = refusal_while_refining(splat.name)
+    if refusal is not None:
+        raise ValueError(refusal)
+    return splat
+
+
 def deform(splat, progress=None):
     """Deforms the splat from its rest state by its handles; returns a summary dict.
 
@@ -233,7 +243,7 @@ def deform(splat, progress=None):
     """
     from .adapter import edit
 
-    return edit.deform(_splat(splat), progress)[0]
+    return edit.deform(_editable(_splat(splat)), progress)[0]
 
 
 def reset(splat):
@@ -241,7 +251,7 @@ def reset(splat):
     from . import live
     from .adapter import edit
 
-    splat = _splat(splat)
+    splat = _editable(_splat(splat))
     live.drop(splat.name)
     return edit.reset(splat)
 
@@ -250,7 +260,7 @@ def live_update(splat, full=True):
     """One live-mode update from the handles' current poses (what the timer does)."""
     from . import live
 
-    return live.live_step(_splat(splat), full=full)
+    return live.live_step(_editable(_splat(splat)), full=full)
 
 
 # --- refinement ------------------------------------------------------------------------------
@@ -267,10 +277,11 @@ def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=Non
     with ``images`` the folder of its photos). prior, model_cache, iterations,
     size, orbit default to the add-on preferences.
     """
+    from . import live
     from .adapter import refine_inputs as ri
     from .preferences import preferences
 
-    splat = _splat(splat)
+    splat = _editable(_splat(splat))
     prefs = preferences()
     prior = prior or (prefs.prior_spec() if prefs is not None else REFINE_DEFAULTS["prior"])
     model_cache = model_cache or (prefs.model_cache if prefs is not None and prefs.model_cache else None)
@@ -280,6 +291,7 @@ def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=Non
         iterations = prefs.refine_iterations
     if cameras not in ri.CAMERA_SOURCES:
         raise ValueError(f"cameras: expected one of {', '.join(ri.CAMERA_SOURCES)}, got {cameras!r}")
+    live.finish_release(splat)
     deformed, original = ri.scene_pair(splat)
     options = {"prior": prior, "model_cache": model_cache, "iterations": iterations, "seed": seed,
                "up": tuple(ri.local_up(splat)), "orbit": orbit, "size": size}
@@ -304,7 +316,7 @@ def refine(splat, cameras="ORBIT", progress=None, **settings):
     from .. import Cancelled
     from ..bridge.refine_job import RefineJob
 
-    splat = _splat(splat)
+    splat = _editable(_splat(splat))
     args, options = refine_settings(splat, cameras, **settings)
     job = RefineJob(*args, listener=progress, **options)
     job.start().wait()

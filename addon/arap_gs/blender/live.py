@@ -296,6 +296,8 @@ def tick(now=None):
             drop(name)
             _pending.pop(name, None)
             continue
+        if ui_state.refining(name):
+            continue  # Refine writes its result back at its end; the handles' moves wait for it
         entry["clock"].ticked(now)
         try:
             what = _step(obj, entry, now, interval, settle)
@@ -330,6 +332,17 @@ def steps_per_second(name):
         return 0.0
     steps = status["steps"]
     return (len(steps) - 1) / max(steps[-1] - steps[0], 1e-6)
+
+
+def finish_release(obj):
+    """Before Refine takes the splat: a release solve in progress is waited for and written (the
+    splat then holds the full solve, not a live step's approximation), and the drag's pending
+    state is forgotten, so no release of a drag from before lands on the refined splat."""
+    entry = _pending.pop(obj.name, None)
+    if entry is None or entry.get("job") is None:
+        return
+    entry["job"].wait()
+    _finish_release(obj, entry)
 
 
 def wait_for_releases(timeout=None):

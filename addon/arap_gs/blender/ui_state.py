@@ -4,6 +4,19 @@
 # or "failed" (the panel's Refine button, and checks of the modal flow, read it).
 REFINE_STATES = {}
 
+
+def refining(name):
+    """Whether a Refine of the splat object ``name`` runs now (its result is written back when it
+    ends, so nothing else may change that splat meanwhile)."""
+    return REFINE_STATES.get(name) == "running"
+
+
+def refusal_while_refining(name):
+    """The message that refuses an edit of ``name`` while it is refined, or None."""
+    if not refining(name):
+        return None
+    return f"{name!r} is being refined: wait until Refine finishes or press Esc to cancel it, then edit it"
+
 # names of the splat objects in Live mode: a mode of the session, so Undo never switches it
 LIVE_OBJECTS = set()
 

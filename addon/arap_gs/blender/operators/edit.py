@@ -7,6 +7,7 @@ from bpy_extras.io_utils import ExportHelper
 from .. import api
 from ..adapter import handles as ah
 from ..selection import active_splat
+from ..ui_state import refusal_while_refining
 from .common import USER_ERRORS, file_filter, report_failure, select_only
 
 
@@ -22,6 +23,22 @@ class SplatOperator:
     @classmethod
     def poll(cls, context):
         return active_splat(context) is not None
+
+
+class SplatEditOperator(SplatOperator):
+    """Polls for an active splat object that no Refine is running on (the refinement writes its
+    result back when it ends, over whatever was done to the splat meanwhile)."""
+
+    @classmethod
+    def poll(cls, context):
+        splat = active_splat(context)
+        if splat is None:
+            return False
+        refusal = refusal_while_refining(splat.name)
+        if refusal is not None:
+            cls.poll_message_set(refusal)
+            return False
+        return True
 
 
 class ARAPGS_OT_add_handle(SplatOperator, bpy.types.Operator):
@@ -130,7 +147,7 @@ class ARAPGS_OT_set_handle_rest(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ARAPGS_OT_deform(SplatOperator, bpy.types.Operator):
+class ARAPGS_OT_deform(SplatEditOperator, bpy.types.Operator):
     """Deform the splat from its rest state by its handles, as rigidly as possible"""
 
     bl_idname = "arap_gs.deform"
@@ -155,7 +172,7 @@ class ARAPGS_OT_deform(SplatOperator, bpy.types.Operator):
         return {"FINISHED"}
 
 
-class ARAPGS_OT_reset(SplatOperator, bpy.types.Operator):
+class ARAPGS_OT_reset(SplatEditOperator, bpy.types.Operator):
     """Restore the splat's original Gaussians (the handles stay where they are)"""
 
     bl_idname = "arap_gs.reset"

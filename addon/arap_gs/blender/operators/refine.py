@@ -11,7 +11,7 @@ from bpy.props import EnumProperty, StringProperty
 
 from .. import api
 from ..selection import active_splat
-from ..ui_state import REFINE_STATES
+from ..ui_state import REFINE_STATES, refining
 from .common import USER_ERRORS, report_failure
 
 SOURCES = [("ORBIT", "Automatic Orbit", "Cameras on rings around the edited region, supervised by the original"),
@@ -39,7 +39,12 @@ class ARAPGS_OT_refine(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         splat = active_splat(context)
-        return splat is not None and REFINE_STATES.get(splat.name) != "running"
+        if splat is None:
+            return False
+        if refining(splat.name):
+            cls.poll_message_set(f"{splat.name!r} is being refined already (Esc cancels it)")
+            return False
+        return True
 
     def _start(self, context):
         from ...bridge.refine_job import RefineJob
