@@ -1,11 +1,15 @@
 #include "formats/sog_codebook.hpp"
 
+#include <omp.h>
+
 #define NANOFLANN_FIRST_MATCH  // deterministic ties: lower index first
 #include <nanoflann.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <limits>
 #include <random>
 #include <unordered_set>
@@ -283,13 +287,16 @@ void move_to_means(const float* vectors, int64_t n, int dims, std::vector<float>
 
 // Up to this n·k the exact Lloyd above is affordable (the kd-tree prunes little in
 // 9 to 45 dimensions, so its cost grows like n·k); beyond it the palette is built
-// as a tree: split into kBranching clusters, share the k entries among them by
-// size, and split each again until a node needs at most kBranching entries, whose
-// Lloyd steps are cheap by brute force. Cost about (depth + iterations)·n·16·dims, vectorised across the 16.
+// as a tree: split a node's vectors into b ≤ kBranching clusters, share its k entries
+// among them by size, and split each again until a node needs at most kBranching
+// entries, whose Lloyd steps are cheap by brute force. b is chosen so that the
+// children need about kBranching² or kBranching entries (a node of 20 entries splits
+// in two, not sixteen), which keeps the number of splits near k / kBranching.
+// Cost about (depth + iterations)·n·16·dims, vectorised across the 16.
 constexpr int64_t kExactWork = int64_t(1) << 26;
 constexpr int kBranching = 16;
-constexpr int kCoarseSample = 64 * kBranching;  // vectors a split's own k-means runs on
-constexpr int kSplitIterations = 5;             // a split only needs a rough partition
+constexpr int kSamplePerBranch = 64;  // vectors per cluster a split's own k-means runs on
+constexpr int kSplitIterations = 5;   // a split only needs a rough partition
 
 // Up to kBranching centroids stored transposed (dims rows of kBranching), so that
 // the distances to all of them are one vector operation per dimension.
@@ -301,33 +308,56 @@ struct SmallCentroids {
     for (int c = 0; c < k; ++c)
       for (int j = 0; j < dims; ++j) transposed[size_t(j * kBranching + c)] = centroids[size_t(c * dims + j)];
   }
+  // Two 8-wide lanes of distances, written with the compiler's vector types: the plain
+  // loop over 16 centroids ran 4.5x slower at -O3 than at -O2 (GCC 12 vectorised it
+  // across the dimensions instead), and this is the palette's inner loop.
+  typedef float Lanes __attribute__((vector_size(32)));
   uint32_t nearest(const float* v) const {
-    float d[kBranching] = {0};
-    for (int j = 0; j < dims; ++j) {
-      const float x = v[j];
-      const float* row = transposed.data() + size_t(j) * kBranching;
-      for (int c = 0; c < kBranching; ++c) d[c] += (x - row[c]) * (x - row[c]);
+    static_assert(kBranching == 16, "two lanes of 8");
+    // Four sums (even and odd dimensions apart) so that the adds do not wait on each other.
+    Lanes d0 = {0}, d1 = {0}, d2 = {0}, d3 = {0};
+    const float* row = transposed.data();
+    int j = 0;
+    for (; j + 1 < dims; j += 2, row += 2 * kBranching) {
+      const Lanes e0 = v[j] - load(row), e1 = v[j] - load(row + 8);
+      const Lanes e2 = v[j + 1] - load(row + 16), e3 = v[j + 1] - load(row + 24);
+      d0 += e0 * e0, d1 += e1 * e1, d2 += e2 * e2, d3 += e3 * e3;
     }
-    uint32_t best = 0;
-    for (int c = 1; c < k; ++c)
-      if (d[c] < d[best]) best = uint32_t(c);
+    if (j < dims) {
+      const Lanes e0 = v[j] - load(row), e1 = v[j] - load(row + 8);
+      d0 += e0 * e0, d1 += e1 * e1;
+    }
+    d0 += d2, d1 += d3;
+    float d[kBranching];
+    std::memcpy(d, &d0, sizeof(Lanes));
+    std::memcpy(d + 8, &d1, sizeof(Lanes));
+    uint32_t best = 0;  // without branches: which centroid wins is as good as random
+    float best_d = d[0];
+    for (int c = 1; c < k; ++c) {
+      const bool nearer = d[c] < best_d;
+      best_d = nearer ? d[c] : best_d;
+      best = nearer ? uint32_t(c) : best;
+    }
     return best;
+  }
+
+ private:
+  static Lanes load(const float* p) {
+    Lanes x;
+    std::memcpy(&x, p, sizeof(Lanes));
+    return x;
   }
 };
 
-// Lloyd's algorithm over the vectors `members` names, with k (≤ kBranching, ≤ members) centroids.
-std::vector<float> small_kmeans(const float* vectors, const std::vector<int64_t>& members, int dims, int k,
-                                int iterations, uint64_t seed, std::vector<uint32_t>& labels) {
-  const int64_t n = int64_t(members.size());
-  std::vector<float> local(size_t(n) * size_t(dims));  // the members side by side: each step streams them
-  for (int64_t i = 0; i < n; ++i)
-    std::copy(vectors + members[size_t(i)] * dims, vectors + (members[size_t(i)] + 1) * dims, local.begin() + i * dims);
+// Lloyd's algorithm over `n` vectors side by side at `rows`, with k (≤ kBranching, ≤ n)
+// centroids seeded at k distinct vectors; `labels` receives each vector's centroid.
+std::vector<float> small_kmeans(const float* rows, int64_t n, int dims, int k, int iterations, uint64_t seed,
+                                std::vector<uint32_t>& labels) {
   std::mt19937_64 rng(seed);
   std::vector<float> centroids(size_t(k) * size_t(dims));
   const std::vector<int64_t> seeds = distinct_draws(n, k, rng);
   for (int c = 0; c < k; ++c)
-    std::copy(local.begin() + seeds[size_t(c)] * dims, local.begin() + (seeds[size_t(c)] + 1) * dims,
-              centroids.begin() + int64_t(c) * dims);
+    std::copy(rows + seeds[size_t(c)] * dims, rows + (seeds[size_t(c)] + 1) * dims, centroids.begin() + int64_t(c) * dims);
   labels.assign(size_t(n), 0);
   std::vector<double> sum(size_t(k) * size_t(dims));
   std::vector<int64_t> count(static_cast<size_t>(k));
@@ -335,7 +365,7 @@ std::vector<float> small_kmeans(const float* vectors, const std::vector<int64_t>
     bool changed = false;
     const SmallCentroids nearest(centroids, k, dims);
     for (int64_t i = 0; i < n; ++i) {
-      const uint32_t l = nearest.nearest(local.data() + i * dims);
+      const uint32_t l = nearest.nearest(rows + i * dims);
       changed |= l != labels[size_t(i)] || step == 0;
       labels[size_t(i)] = l;
     }
@@ -343,14 +373,14 @@ std::vector<float> small_kmeans(const float* vectors, const std::vector<int64_t>
     std::fill(sum.begin(), sum.end(), 0.0);
     std::fill(count.begin(), count.end(), 0);
     for (int64_t i = 0; i < n; ++i) {
-      const float* v = local.data() + i * dims;
+      const float* v = rows + i * dims;
       double* s = sum.data() + size_t(labels[size_t(i)]) * size_t(dims);
       for (int j = 0; j < dims; ++j) s[j] += v[j];
       ++count[labels[size_t(i)]];
     }
     for (int c = 0; c < k; ++c) {
       const float* from = nullptr;
-      if (count[size_t(c)] == 0) from = local.data() + int64_t(rng() % uint64_t(n)) * dims;  // reseed
+      if (count[size_t(c)] == 0) from = rows + int64_t(rng() % uint64_t(n)) * dims;  // reseed
       for (int j = 0; j < dims; ++j)
         centroids[size_t(c * dims + j)] =
             from ? from[j] : float(sum[size_t(c * dims + j)] / double(count[size_t(c)]));
@@ -378,61 +408,132 @@ std::vector<int> share_entries(const std::vector<int64_t>& sizes, int k) {
   return share;
 }
 
-// Builds k palette entries for `members` (more than k of them) at `offset`, labels global.
-void tree_kmeans(const float* vectors, int dims, const std::vector<int64_t>& members, int k, int iterations,
-                 uint64_t seed, int64_t offset, std::vector<float>& centroids, std::vector<uint32_t>& labels,
-                 bool top) {
-  const int64_t n = int64_t(members.size());
-  if (k <= kBranching) {
+// The vectors of the tree's nodes, each node's side by side. The root reads the caller's
+// vectors where they are; its split writes them into `rows` grouped by cluster, and every
+// node below holds rows [begin, end) of it (original row numbers in `index`) and regroups
+// its range the same way through its thread's scratch. Every step then streams memory in
+// order instead of gathering rows from all over the input, and the only copy of the input
+// is `rows` (fresh pages cost this machine's kernel as much as the k-means steps).
+struct PaletteRows {
+  int dims = 0;
+  const float* source = nullptr;  // the caller's n vectors: the root's rows
+  std::unique_ptr<float[]> rows;  // n vectors, grouped by the splits
+  std::vector<int64_t> index;     // original row of each of `rows`
+  struct Scratch {
+    std::vector<float> rows;
+    std::vector<int64_t> index;
+  };
+  std::vector<Scratch> scratch;  // one per thread of the root's team
+
+  const float* row(bool root, int64_t i) const { return (root ? source : rows.get()) + i * dims; }
+  int64_t original(bool root, int64_t i) const { return root ? i : index[size_t(i)]; }
+};
+
+// The number of clusters a node of k entries splits into.
+int branches_for(int k) {
+  return std::max(2, std::min(kBranching, (k + kBranching - 1) / kBranching));
+}
+
+// Builds k palette entries for the node's rows [begin, end) (more than k of them) at
+// palette row `offset`; labels are set for the rows' original indices. The root
+// (`root`: all rows, read from the source) runs its steps in parallel.
+void tree_kmeans(PaletteRows& w, int64_t begin, int64_t end, int k, int iterations, uint64_t seed, int64_t offset,
+                 std::vector<float>& centroids, std::vector<uint32_t>& labels, bool root,
+                 PaletteRows::Scratch* scratch = nullptr) {
+  const int dims = w.dims;
+  const int64_t n = end - begin;
+  const auto serve_with_small_kmeans = [&](int used) {  // the node's first `used` entries by one k-means
     std::vector<uint32_t> local;
-    const std::vector<float> c = small_kmeans(vectors, members, dims, k, iterations, seed, local);
-    std::copy(c.begin(), c.end(), centroids.begin() + offset * dims);
-    for (int64_t i = 0; i < n; ++i) labels[size_t(members[size_t(i)])] = uint32_t(offset + local[size_t(i)]);
-    return;
-  }
-  // Split: k-means with kBranching centroids on an even sample, then every member to its nearest.
-  std::vector<int64_t> sample;
-  const int64_t s = std::min<int64_t>(n, kCoarseSample);
-  for (int64_t i = 0; i < s; ++i) sample.push_back(members[size_t(i * n / s)]);
-  std::vector<uint32_t> unused;
-  const std::vector<float> coarse = small_kmeans(vectors, sample, dims, kBranching, kSplitIterations, seed, unused);
-  std::vector<uint32_t> cell(static_cast<size_t>(n));
-  const SmallCentroids split(coarse, kBranching, dims);
-#pragma omp parallel for schedule(static) if (top)
-  for (int64_t i = 0; i < n; ++i) cell[size_t(i)] = split.nearest(vectors + members[size_t(i)] * dims);
-  std::vector<std::vector<int64_t>> child(kBranching);
-  for (int64_t i = 0; i < n; ++i) child[cell[size_t(i)]].push_back(members[size_t(i)]);
-  std::vector<int64_t> sizes;
-  for (const auto& c : child) sizes.push_back(int64_t(c.size()));
-  if (*std::max_element(sizes.begin(), sizes.end()) == n) {
-    // The split cannot separate these members (identical vectors: a scene tiled from copies,
-    // flat SH): splitting again would never end. One k-means with at most kBranching entries
-    // serves them; the node's other entries repeat its first (unused, the palette keeps its size).
-    const int used = std::min(k, kBranching);
-    std::vector<uint32_t> local;
-    const std::vector<float> c = small_kmeans(vectors, members, dims, used, iterations, seed, local);
-    for (int e = 0; e < k; ++e)
+    const std::vector<float> c = small_kmeans(w.row(root, begin), n, dims, used, iterations, seed, local);
+    for (int e = 0; e < k; ++e)  // entries past `used` repeat the first (unused; the palette keeps its size)
       std::copy(c.begin() + int64_t(e < used ? e : 0) * dims, c.begin() + int64_t(e < used ? e + 1 : 1) * dims,
                 centroids.begin() + (offset + e) * dims);
-    for (int64_t i = 0; i < n; ++i) labels[size_t(members[size_t(i)])] = uint32_t(offset + local[size_t(i)]);
-    return;
+    for (int64_t i = 0; i < n; ++i) labels[size_t(w.original(root, begin + i))] = uint32_t(offset + local[size_t(i)]);
+  };
+  if (k <= kBranching) return serve_with_small_kmeans(k);
+
+  // Split: k-means with b centroids on an even sample, then every row to its nearest.
+  const int b = branches_for(k);
+  const int64_t s = std::min<int64_t>(n, int64_t(kSamplePerBranch) * b);
+  std::vector<float> sample(size_t(s) * size_t(dims));
+  for (int64_t i = 0; i < s; ++i) {
+    const float* from = w.row(root, begin + i * n / s);
+    std::copy(from, from + dims, sample.begin() + i * dims);
+  }
+  std::vector<uint32_t> unused;
+  const std::vector<float> coarse = small_kmeans(sample.data(), s, dims, b, kSplitIterations, seed, unused);
+  std::vector<uint8_t> cell(static_cast<size_t>(n));
+  const SmallCentroids split(coarse, b, dims);
+#pragma omp parallel for schedule(static) if (root)
+  for (int64_t i = 0; i < n; ++i) cell[size_t(i)] = uint8_t(split.nearest(w.row(root, begin + i)));
+  std::vector<int64_t> sizes(size_t(b), 0);
+  for (int64_t i = 0; i < n; ++i) ++sizes[cell[size_t(i)]];
+  if (*std::max_element(sizes.begin(), sizes.end()) == n) {
+    // The split cannot separate these rows (identical vectors: a scene tiled from copies,
+    // flat SH): splitting again would never end. One k-means with at most kBranching entries serves them.
+    return serve_with_small_kmeans(std::min(k, kBranching));
+  }
+  std::vector<int64_t> start(size_t(b) + 1, begin);
+  for (int c = 0; c < b; ++c) start[size_t(c) + 1] = start[size_t(c)] + sizes[size_t(c)];
+  {  // group the range by cluster, keeping the order within each
+    std::vector<int64_t> fill(start.begin(), start.end() - 1);
+    if (root) {  // a counting sort in parallel: each block of rows fills its share of every cluster in order
+      w.rows.reset(new float[size_t(n) * size_t(dims)]);
+      w.index.resize(size_t(n));
+      const int blocks = 64;
+      std::vector<int64_t> at(size_t(blocks) * size_t(b), 0);  // at[block * b + c]: where the block's rows of c go
+      for (int blk = 0; blk < blocks; ++blk)
+        for (int64_t i = n * blk / blocks; i < n * (blk + 1) / blocks; ++i) ++at[size_t(blk * b + cell[size_t(i)])];
+      for (int c = 0; c < b; ++c)
+        for (int blk = 0; blk < blocks; ++blk) {
+          const int64_t count = at[size_t(blk * b + c)];
+          at[size_t(blk * b + c)] = fill[size_t(c)];
+          fill[size_t(c)] += count;
+        }
+#pragma omp parallel for schedule(static)
+      for (int blk = 0; blk < blocks; ++blk)
+        for (int64_t i = n * blk / blocks; i < n * (blk + 1) / blocks; ++i) {
+          const int64_t to = at[size_t(blk * b + cell[size_t(i)])]++;
+          std::copy(w.row(true, i), w.row(true, i) + dims, w.rows.get() + to * dims);
+          w.index[size_t(to)] = i;
+        }
+    } else {
+      PaletteRows::Scratch& tmp = *scratch;
+      if (tmp.index.size() < size_t(n)) tmp.rows.resize(size_t(n) * size_t(dims)), tmp.index.resize(size_t(n));
+      for (int64_t i = 0; i < n; ++i) {
+        const int64_t to = fill[cell[size_t(i)]]++ - begin;
+        std::copy(w.row(false, begin + i), w.row(false, begin + i) + dims, tmp.rows.begin() + to * dims);
+        tmp.index[size_t(to)] = w.index[size_t(begin + i)];
+      }
+      std::copy(tmp.rows.begin(), tmp.rows.begin() + n * dims, w.rows.get() + begin * dims);
+      std::copy(tmp.index.begin(), tmp.index.begin() + n, w.index.begin() + begin);
+    }
   }
   const std::vector<int> share = share_entries(sizes, k);
-  std::vector<int64_t> start(kBranching, offset);
-  for (int c = 1; c < kBranching; ++c) start[size_t(c)] = start[size_t(c - 1)] + share[size_t(c - 1)];
-#pragma omp parallel for schedule(dynamic, 1) if (top)
-  for (int c = 0; c < kBranching; ++c) {
+  std::vector<int64_t> first_entry(size_t(b), offset);
+  for (int c = 1; c < b; ++c) first_entry[size_t(c)] = first_entry[size_t(c - 1)] + share[size_t(c - 1)];
+  // Children by size, largest first (the order of work only: each child's result is its own),
+  // so that the root's threads finish together.
+  std::vector<int> by_size(static_cast<size_t>(b));
+  for (int c = 0; c < b; ++c) by_size[size_t(c)] = c;
+  std::stable_sort(by_size.begin(), by_size.end(), [&](int x, int y) { return sizes[size_t(x)] > sizes[size_t(y)]; });
+#pragma omp parallel for schedule(dynamic, 1) if (root)
+  for (int rank = 0; rank < b; ++rank) {
+    const int c = by_size[size_t(rank)];
     if (!share[size_t(c)]) continue;
     const uint64_t child_seed = seed * 0x9e3779b97f4a7c15ull + uint64_t(c) + 1;
-    if (share[size_t(c)] == int(child[size_t(c)].size())) {  // every member keeps its own entry
-      for (size_t i = 0; i < child[size_t(c)].size(); ++i) {
-        const int64_t v = child[size_t(c)][i];
-        std::copy(vectors + v * dims, vectors + (v + 1) * dims, centroids.begin() + (start[size_t(c)] + int64_t(i)) * dims);
-        labels[size_t(v)] = uint32_t(start[size_t(c)] + int64_t(i));
+    const int64_t from = start[size_t(c)], to = start[size_t(c) + 1];
+    if (share[size_t(c)] == int(to - from)) {  // every row keeps its own entry
+      for (int64_t i = from; i < to; ++i) {
+        const int64_t entry = first_entry[size_t(c)] + (i - from);
+        std::copy(w.row(false, i), w.row(false, i) + dims, centroids.begin() + entry * dims);
+        labels[size_t(w.index[size_t(i)])] = uint32_t(entry);
       }
     } else {
-      tree_kmeans(vectors, dims, child[size_t(c)], share[size_t(c)], iterations, child_seed, start[size_t(c)],
-                  centroids, labels, false);
+      // Below the root, a node runs on one thread (nested regions are inactive): the root's
+      // thread number picks the scratch its subtree regroups through.
+      tree_kmeans(w, from, to, share[size_t(c)], iterations, child_seed, first_entry[size_t(c)], centroids, labels,
+                  false, root ? &w.scratch[size_t(omp_get_thread_num())] : scratch);
     }
   }
 }
@@ -465,21 +566,61 @@ Codebook1D fit_codebook_1d(const float* values, int64_t n) {
   return book;
 }
 
-uint8_t nearest_entry(const Codebook1D& codebook, float v) {
-  int lo = 0, hi = sog::kCodebookSize - 1;
-  while (lo < hi) {  // the first entry whose midpoint with the next lies at or above v
-    const int mid = (lo + hi) / 2;
-    if (double(v) <= 0.5 * (double(codebook[size_t(mid)]) + double(codebook[size_t(mid) + 1])))
-      hi = mid;
-    else
-      lo = mid + 1;
-  }
+namespace {
+
+// The midpoints between neighbouring entries, where a value's nearest entry changes
+// (in double, as the entries' mean is exact there), padded with +inf to 256.
+using Midpoints = std::array<double, sog::kCodebookSize>;
+
+Midpoints midpoints_of(const Codebook1D& codebook) {
+  Midpoints mid;
+  for (int j = 0; j + 1 < sog::kCodebookSize; ++j)
+    mid[size_t(j)] = 0.5 * (double(codebook[size_t(j)]) + double(codebook[size_t(j) + 1]));
+  mid[sog::kCodebookSize - 1] = std::numeric_limits<double>::infinity();
+  return mid;
+}
+
+// How many midpoints lie below v: the first entry whose midpoint with the next lies at or
+// above v. A binary search of fixed depth without branches (which way a value goes is as
+// good as random, and a mispredicted branch per step cost more than the search).
+uint8_t entry_from_midpoints(const Midpoints& mid, float v) {
+  static_assert(sog::kCodebookSize == 256, "eight steps");
+  const double x = v;
+  int lo = 0;
+  for (int step = 128; step > 0; step >>= 1) lo += mid[size_t(lo + step - 1)] < x ? step : 0;
   return uint8_t(lo);
 }
 
+}  // namespace
+
+uint8_t nearest_entry(const Codebook1D& codebook, float v) { return entry_from_midpoints(midpoints_of(codebook), v); }
+
+// label_values' shortcut to the search: the range between the first and last entry cut
+// into kLabelBins bins, each holding the entry of the bin before's lower edge. A value
+// starts there and steps up past the midpoints below it (about none or one): the same
+// answer as the search, as the start never lies above it, in a few cycles.
+constexpr int kLabelBins = 1 << 16;
+
 void label_values(const Codebook1D& codebook, const float* values, int64_t n, uint8_t* labels) {
+  const Midpoints mid = midpoints_of(codebook);
+  const double lo = codebook.front(), width = (double(codebook.back()) - lo) / kLabelBins;
+  if (!(width > 0)) {  // one value: every label is the first entry at or above it
 #pragma omp parallel for schedule(static)
-  for (int64_t i = 0; i < n; ++i) labels[i] = nearest_entry(codebook, values[i]);
+    for (int64_t i = 0; i < n; ++i) labels[i] = entry_from_midpoints(mid, values[i]);
+    return;
+  }
+  std::vector<uint8_t> start(kLabelBins);
+  for (int b = 0; b < kLabelBins; ++b) start[size_t(b)] = entry_from_midpoints(mid, float(lo + (b - 1) * width));
+  const double per_width = 1.0 / width;
+#pragma omp parallel for schedule(static)
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = values[i];
+    const double at = (x - lo) * per_width;
+    const int b = at >= 0 ? int(std::min(at, double(kLabelBins - 1))) : 0;  // NaN: bin 0
+    int e = start[size_t(b)];
+    while (mid[size_t(e)] < x) ++e;
+    labels[i] = uint8_t(e);
+  }
 }
 
 ShPalette fit_sh_palette(const float* vectors, int64_t n, int dims, int k, int iterations, double* seconds) {
@@ -494,9 +635,11 @@ ShPalette fit_sh_palette(const float* vectors, int64_t n, int dims, int k, int i
   } else if (n * int64_t(k) > kExactWork) {
     p.entries = k;
     p.centroids.resize(size_t(k) * size_t(dims));
-    std::vector<int64_t> all(static_cast<size_t>(n));
-    for (int64_t i = 0; i < n; ++i) all[size_t(i)] = i;
-    tree_kmeans(vectors, dims, all, k, iterations, kPaletteSeed, 0, p.centroids, p.labels, true);
+    PaletteRows w;
+    w.dims = dims;
+    w.source = vectors;
+    w.scratch.resize(size_t(omp_get_max_threads()));
+    tree_kmeans(w, 0, n, k, iterations, kPaletteSeed, 0, p.centroids, p.labels, true);
   } else {
     std::mt19937_64 rng(kPaletteSeed);
     p.entries = k;
