@@ -5,7 +5,8 @@ same files in the same run as the peer.
     /usr/bin/python3 bench/bench_formats.py [--out bench/results/formats.json] [--repeats 3] [--count 1000000]
 
 The scene is a real capture with SH degree 3 (../shared/data/fruit_drops, 4,721 Gaussians) tiled
-on a grid until it holds --count Gaussians, so the attribute statistics are a trained scene's.
+on a grid until it holds --count Gaussians, each copy's attributes jittered a little (see
+tiled_scene), so the attribute statistics are a trained scene's and no copy repeats another.
 Ours: medians of whole calls through the Python API (arap_gs.load_splats / save_splats), file
 to scene and scene to file, page cache warm. splat-transform: it has no in-process API here, so
 each of its figures is a CLI run minus the same CLI run with nothing to do in that step:
@@ -44,18 +45,27 @@ FORMATS = [
 ]
 
 
-def tiled_scene(source, count):
-    """``source`` repeated on a grid (spacing 1.5 x its extent) until ``count`` Gaussians."""
+def tiled_scene(source, count, seed=0):
+    """``source`` repeated on a grid (spacing 1.5 x its extent) until ``count`` Gaussians, every
+    attribute of every copy jittered a little (normal noise, fixed seed: colours 0.02, SH 0.01,
+    opacity 0.05, log-scales 0.02, quaternions 0.01), so that the copies are not byte-identical:
+    exact copies compress to almost nothing and make codebooks and palettes trivially easy,
+    which no real 1M-Gaussian capture is."""
     base = arap_gs.load_ply(source)
     reps = -(-count // len(base))
     side = int(np.ceil(reps ** (1 / 3)))
     extent = np.ptp(base.means, axis=0) * 1.5
     cells = np.stack(np.meshgrid(*[np.arange(side)] * 3, indexing="ij"), -1).reshape(-1, 3)[:reps]
     offsets = np.repeat(cells * extent, len(base), axis=0)[:count]
-    tile = lambda a: np.tile(np.asarray(a), (reps,) + (1,) * (np.asarray(a).ndim - 1))[:count]  # noqa: E731
-    return arap_gs.scene_from_arrays(tile(base.means) + offsets.astype(np.float32), tile(base.f_dc),
-                                     tile(base.opacity), tile(base.log_scales), tile(base.rotations),
-                                     f_rest=tile(base.f_rest))
+    rng = np.random.default_rng(seed)
+
+    def tile(a, noise=0.0):
+        a = np.tile(np.asarray(a), (reps,) + (1,) * (np.asarray(a).ndim - 1))[:count]
+        return (a + rng.normal(0.0, noise, a.shape)).astype(np.float32) if noise else a
+
+    return arap_gs.scene_from_arrays(tile(base.means) + offsets.astype(np.float32), tile(base.f_dc, 0.02),
+                                     tile(base.opacity, 0.05), tile(base.log_scales, 0.02),
+                                     tile(base.rotations, 0.01), f_rest=tile(base.f_rest, 0.01))
 
 
 def splat_transform():
@@ -122,7 +132,7 @@ def main(argv=None):
                   f"{their_read:6.3f} s" + (f" write {case['splat_transform_write_s']}"
                                             if their_options is not None else ""), flush=True)
         write_results(args.out, "splat formats: read and write, 1M Gaussians", cases,
-                      {"scene": "fruit_drops_minimal.ply tiled (SH degree 3)",
+                      {"scene": "fruit_drops_minimal.ply tiled, copies jittered (SH degree 3)",
                        "splat_transform": {"version": "2.7.1", "startup_s": startup,
                                            "source_ply_read_s": their_source_read}})
     finally:
