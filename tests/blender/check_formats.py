@@ -82,6 +82,30 @@ def test_a_failed_export_leaves_no_file(fresh, data, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("fmt", ["ply", *sorted(FORMATS)])
+def test_an_export_failing_midway_keeps_the_previous_file_and_leaves_no_other(fresh, data, tmp_path, fmt):
+    """A write that fails after part of the file is written (a file size limit, as a full disk
+    does): Export reports it naming the file, the file that was there keeps its bytes, and no
+    temporary file is left beside it."""
+    import resource
+    import signal
+
+    import_file(data(SOURCE))
+    target = tmp_path / ("out" + FORMATS.get(fmt, ".ply"))
+    target.write_bytes(b"the previous export")
+    previous = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # over the limit: EFBIG, not a signal
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, hard))  # every format of the scene is larger
+    try:
+        with pytest.raises(RuntimeError, match=f"{target.name}.*(write failed|too large)"):
+            bpy.ops.arap_gs.export_ply(filepath=str(target))
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+        signal.signal(signal.SIGXFSZ, previous)
+    assert target.read_bytes() == b"the previous export"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [target.name]
+
+
 def test_a_corrupt_file_reports_and_creates_nothing(fresh, tmp_path):
     bad = tmp_path / "bad.spz"
     bad.write_bytes(b"NGSP\x04\x00\x00\x00" + b"\xff" * 24)
