@@ -173,15 +173,17 @@ needs_xvfb = pytest.mark.skipif(shutil.which("xvfb-run") is None,
                                 reason="xvfb-run is not installed (apt-get install xvfb)")
 
 
-def window_results(tmp_path, addon_zip, script, out, *args, timeout):
+def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None):
     """Runs ``script`` (tests/blender/) in a real Blender window under Xvfb on the sample, with the
-    add-on installed from the zip, writing into ``out``; returns its results.json."""
+    add-on installed from the zip, writing into ``out``; returns its results.json (and the
+    environment's ``env`` added)."""
     blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
     command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
                "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / script),
                "--", "--out", str(out), *map(str, args)]
-    proc = subprocess.run(command, env=blender_env(tmp_path), capture_output=True, text=True, timeout=timeout,
-                          cwd=str(tmp_path))
+    proc = subprocess.run(command, env=blender_env(tmp_path, **(env or {})), capture_output=True, text=True,
+                          timeout=timeout, cwd=str(tmp_path))
+    window_results.last = proc
     results_file = out / "results.json"
     assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
     results = json.loads(results_file.read_text())
@@ -215,6 +217,36 @@ def test_saving_and_opening_files_while_a_refinement_runs_loses_nothing(tmp_path
     assert sorted(deformed.files) == sorted(during.files) and any(k.endswith("/rest") for k in deformed.files)
     for key in deformed.files:
         np.testing.assert_array_equal(deformed[key], during[key], err_msg=key)
+
+
+@needs_xvfb
+def test_quitting_while_a_refinement_runs_exits_at_once_and_keeps_the_whole_splat(tmp_path, addon_zip):
+    """File > Quit while Refine runs: Blender exits at once with status 0 (no worker keeps it
+    alive), and the quit.blend it writes holds the deformed splat exactly, unrefined."""
+    import time
+
+    import numpy as np
+
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    results = window_results(tmp_path, addon_zip, "window_refine_quit.py", tmp_path / "quit", timeout=300,
+                             env={"TMPDIR": str(temp)})
+    exited = time.time()
+    assert results["steps"][-1] == "quit_while_refining" and results["refine_invoke"] == ["RUNNING_MODAL"]
+    assert results["state_before_quit"] == "running" and results["threads_before_quit"] == ["arap_gs refine"]
+    assert window_results.last.returncode == 0, window_results.last.stderr[-3000:]
+    assert exited - results["quit_at"] < 30  # a 3000-iteration refinement would take minutes
+    quit_file = temp / "quit.blend"
+    assert quit_file.is_file(), sorted(p.name for p in temp.iterdir())
+    dumps = []
+    for name, path in (("deformed", results["deformed_file"]), ("quit", quit_file)):
+        target = tmp_path / f"{name}.npz"
+        blender(tmp_path, "--factory-startup", path, "--python", CHECKS / "dump_splats.py", "--", target)
+        dumps.append(np.load(target))
+    deformed, quit_state = dumps
+    assert sorted(deformed.files) == sorted(quit_state.files) and any(k.endswith("/rest") for k in deformed.files)
+    for key in deformed.files:
+        np.testing.assert_array_equal(deformed[key], quit_state[key], err_msg=key)
 
 
 @needs_xvfb

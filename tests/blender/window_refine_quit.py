@@ -1,0 +1,68 @@
+"""Quitting Blender while a refinement runs, in a real window (run under Xvfb by
+tests/test_blender.py, with TMPDIR set so that Blender's quit.blend lands in the test's folder):
+
+    xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup --enable-event-simulate \
+        SAMPLE.blend --python tests/blender/window_refine_quit.py -- --out DIR
+
+The sample's Figure is deformed and saved (DIR/deformed.blend); a Refine (modal, worker thread)
+is started, and while it runs Blender is told to quit, as File > Quit does. Blender writes the
+session (its last undo step) into quit.blend as it quits: that file must hold the deformed, unrefined splat whole
+(the refinement writes its result only on the main thread, when it has finished), and Blender
+must exit at once with status 0 (the operator's cancel stops the worker; no thread keeps the
+process alive). DIR/results.json is written just before quitting.
+"""
+
+import json
+import os
+import sys
+import threading
+import time
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from window_steps import run_steps, view3d  # noqa: E402
+
+ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+OUT = ARGS[ARGS.index("--out") + 1]
+RESULTS = {"steps": []}
+
+
+def deform_and_save():
+    import addon_utils
+
+    assert addon_utils.enable("arap_gs", default_set=True) is not None
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    # Long enough to be caught running (seconds), with no prior to download or load.
+    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 3000, 96, 6
+    window, area, regions = view3d()
+    bpy.data.objects["Figure.drag"].location.z += 0.15
+    bpy.context.view_layer.objects.active = bpy.data.objects["Figure"]
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        # With an undo step, as a click on Deform makes: Blender writes quit.blend from the last
+        # undo step's memory file, so without one it would hold the file as opened.
+        assert bpy.ops.arap_gs.deform("EXEC_DEFAULT", True) == {"FINISHED"}
+    path = os.path.join(OUT, "deformed.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
+    RESULTS["deformed_file"] = path
+
+
+def start_refine():
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        RESULTS["refine_invoke"] = list(bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"))
+
+
+def quit_while_refining():
+    from arap_gs.blender.ui_state import REFINE_STATES
+
+    RESULTS["state_before_quit"] = REFINE_STATES.get("Figure")
+    RESULTS["threads_before_quit"] = [t.name for t in threading.enumerate() if t.name == "arap_gs refine"]
+    RESULTS["quit_at"] = time.time()
+    RESULTS["steps"].append("quit_while_refining")
+    with open(os.path.join(OUT, "results.json"), "w") as f:
+        json.dump(RESULTS, f, indent=2)
+    bpy.ops.wm.quit_blender()
+
+
+run_steps([(0.5, deform_and_save), (0.5, start_refine), (1.5, quit_while_refining)], RESULTS, OUT)
