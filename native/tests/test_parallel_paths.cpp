@@ -1,5 +1,6 @@
 // The engine's OpenMP paths on inputs large enough to use every thread: kNN queries,
-// the ARAP solve and the rasterizer's forward and backward passes. Each must give the
+// the ARAP solve, a whole edit (node sampling, graph, binding, solve and the skinning
+// of every Gaussian) and the rasterizer's forward and backward passes. Each must give the
 // same result for one thread and for several (the engine promises thread-count
 // independent results), which is also what scripts/sanitize.sh thread runs under
 // ThreadSanitizer to look for data races in them.
@@ -13,6 +14,7 @@
 
 #include "core/gaussian_scene.hpp"
 #include "deform/arap_solver.hpp"
+#include "deform/deformer.hpp"
 #include "deform/node_graph.hpp"
 #include "render/rasterizer.hpp"
 #include "spatial/knn.hpp"
@@ -79,6 +81,52 @@ TEST(ParallelPaths, ArapSolveOn3kNodesIsThreadCountIndependent) {
   const arapgs::Vec3List one = solve(1), many = solve(kThreads);
   ASSERT_EQ(one.size(), many.size());
   for (size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], many[i]) << "node " << i;
+}
+
+TEST(ParallelPaths, DeformAndSkinningOf20kGaussiansAreThreadCountIndependent) {
+  const int64_t n = 20000;
+  const std::vector<float> pts = random_points(n, 5);
+  auto rest = std::make_shared<arapgs::GaussianScene>();
+  rest->allocate(n, 1, false);
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  for (int64_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      rest->means[3 * i + c] = pts[3 * i + c];
+      rest->log_scales[3 * i + c] = -4.f + 0.5f * u(rng);
+    }
+    for (int c = 0; c < 4; ++c) rest->rotations[4 * i + c] = u(rng) + (c == 0 ? 2.f : 0.f);
+    for (int k = 0; k < 9; ++k) rest->f_rest[9 * i + k] = 0.2f * u(rng);
+  }
+  arapgs::EditRecipe recipe;
+  recipe.nodes = 1500;
+  recipe.k = 12;
+  recipe.iterations = 4;
+  arapgs::Handle anchor, drag;
+  anchor.kind = arapgs::Handle::Kind::Anchor;
+  anchor.center = Eigen::Vector3d(-0.8, 0, 0);
+  anchor.radius = drag.radius = 0.3;
+  drag.center = Eigen::Vector3d(0.8, 0, 0);
+  drag.translate = Eigen::Vector3d(0, 0.3, 0.1);
+  drag.quaternion = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()));
+  drag.rotation = drag.quaternion.toRotationMatrix();
+  recipe.handles = {anchor, drag};
+  auto edit = [&](int threads) {
+    omp_set_num_threads(threads);
+    arapgs::Deformer deformer(rest, recipe);
+    deformer.solve();
+    arapgs::GaussianScene out = *rest;
+    deformer.apply(out);
+    return out;
+  };
+  const arapgs::GaussianScene one = edit(1), many = edit(kThreads);
+  EXPECT_TRUE(std::equal(one.means.begin(), one.means.end(), many.means.begin()));
+  EXPECT_TRUE(std::equal(one.rotations.begin(), one.rotations.end(), many.rotations.begin()));
+  EXPECT_TRUE(std::equal(one.log_scales.begin(), one.log_scales.end(), many.log_scales.begin()));
+  EXPECT_TRUE(std::equal(one.f_rest.begin(), one.f_rest.end(), many.f_rest.begin()));
+  double moved = 0;
+  for (int64_t i = 0; i < 3 * n; ++i) moved = std::max(moved, double(std::abs(one.means[i] - rest->means[i])));
+  EXPECT_GT(moved, 0.2);  // the drag moved its side
 }
 
 TEST(ParallelPaths, RenderForwardAndBackwardAreThreadCountIndependent) {
