@@ -270,6 +270,32 @@ def test_two_refinements_at_once_both_work_and_edits_of_a_refining_splat_are_ref
         assert results["concurrent"][name] == results["alone"][name], name
 
 
+def selection_orange(image):
+    """Pixels in Blender's default selection oranges (outline and the engine's bounding box)."""
+    rgb = image[..., :3].astype(int)
+    return (rgb[..., 0] > 200) & (rgb[..., 1] > 90) & (rgb[..., 1] < 200) & (rgb[..., 2] < 100)
+
+
+@needs_xvfb
+def test_rendered_shading_shows_the_selected_splat_with_a_box_not_an_outline_over_it(tmp_path, addon_zip):
+    """Blender outlines a selected splat along every shard of its display, an orange mesh over the
+    engine's image in Rendered shading. There the view's outline is switched off and the splat's
+    bounding box drawn instead; Solid shading gets the outline back; an artist who switches it on
+    in Rendered shading keeps it."""
+    results = window_results(tmp_path, addon_zip, "window_selection_outline.py", tmp_path / "outline", timeout=240)
+    assert results["steps"][-1] == "artist_choice_kept"
+    assert results["outline_at_start"] is True
+    assert results["outline_in_rendered"] is False
+    assert results["outline_in_solid"] is True
+    assert results["outline_in_rendered_again"] is False
+    assert results["outline_after_artist"] is True
+    x, y, w, h = results["view_region"]
+    boxed = selection_orange(read_png(results["rendered_selected"])[800 - (y + h):800 - y, x:x + w]).sum()
+    outlined = selection_orange(read_png(results["rendered_outline_on"])[800 - (y + h):800 - y, x:x + w]).sum()
+    assert boxed > 500  # the box's twelve edges are drawn (the Bar's orange stripe counts in both)
+    assert outlined > 3 * boxed and outlined - boxed > 15000, (outlined, boxed)  # the outline covered the splat
+
+
 @needs_xvfb
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""

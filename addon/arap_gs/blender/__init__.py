@@ -20,7 +20,7 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import live, panels, preferences, properties, render_engine, view_notices
+from . import live, panels, preferences, properties, render_engine, selection_outline, view_notices
 from .operators import edit, io_ply, refine
 
 CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
@@ -37,9 +37,11 @@ def register():
     render_engine.add_to_panels()
     live.register()
     view_notices.register()
+    selection_outline.register()
 
 
 def unregister():
+    selection_outline.unregister()
     view_notices.unregister()
     live.unregister()
     render_engine.remove_from_panels()
