@@ -126,6 +126,23 @@ def test_display_modes_produce_one_splat_per_gaussian(fresh, data):
     assert len(drawn) == n and set(drawn) == {("MESH", 12)}  # one icosahedron per Gaussian
 
 
+@pytest.mark.parametrize("quality", [False, True])
+def test_dimensions_are_the_box_of_the_gaussians(fresh, data, quality):
+    """The object's bounds (N panel Dimensions, Object.bound_box) hold the box around the Gaussians'
+    centres in every display mode: the display's points and instances once gave 0 x 0 x 0. (How
+    much more they hold is Blender's: 4.5 adds each point's radius, 4.2 the largest radius to every
+    side, 3.4 nothing.)"""
+    obj = import_file(data("playbot/playbot_lod5.ply"))
+    if not sd.is_native(obj):
+        obj.arap_gs.display_quality = quality
+    bpy.context.view_layer.update()
+    p = sd.positions(obj).astype(np.float64)
+    corners = np.array([tuple(c) for c in obj.bound_box])
+    assert (corners.min(axis=0) <= p.min(axis=0) + 1e-5).all() and (corners.max(axis=0) >= p.max(axis=0) - 1e-5).all()
+    dimensions = np.array(obj.dimensions) / np.abs(np.array(obj.scale))
+    assert (dimensions >= np.ptp(p, axis=0) - 1e-5).all(), dimensions
+
+
 def nudge_first_gaussian(obj):
     if sd.is_native(obj):
         obj.data.attributes["position"].data[0].vector.x += 1.0

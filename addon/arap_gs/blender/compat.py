@@ -107,6 +107,11 @@ def enabled_output(node, name):
     return [s for s in node.outputs if s.name == name and s.enabled][0]
 
 
+def enabled_input(node, name):
+    """The input socket called ``name`` that is in use (3.x nodes keep one per data type)."""
+    return [s for s in node.inputs if s.name == name and s.enabled][0]
+
+
 def set_vertex_positions(mesh, positions):
     """(N, 3) float32 -> vertex positions; 3.4 has no writable 'position' attribute API."""
     mesh.vertices.foreach_set("co", positions.reshape(-1))
