@@ -21,7 +21,7 @@ from .. import compat
 GROUP_NAME = "ARAP-GS Splat Display"
 MATERIAL_NAME = "ARAP-GS Splat"
 MODIFIER_NAME = "ARAP-GS Display"
-GROUP_VERSION = 2  # bump when the node layout changes, to rebuild old groups
+GROUP_VERSION = 3  # bump when the node layout changes, to rebuild old groups
 SIGMA_EXTENT = 2.0  # the quality-mode sphere is drawn at this many standard deviations
 
 
@@ -168,19 +168,18 @@ def build_group_nodes(tree, material):
 
 def _bounds_vertices(tree, geometry):
     """Two loose vertices at opposite corners of the box around the Gaussians' centres. The display's
-    points and instances give the object no bounds of its own in Blender 3.x and 4.x (Dimensions read
-    0 x 0 x 0); loose vertices give it the box and draw nothing in Object Mode."""
+    points and instances give the object no bounds of their own in Blender 3.x and 4.x (Dimensions read
+    0 x 0 x 0); loose vertices give it the box and draw nothing in Object Mode. (The Bounding Box node
+    reads the mesh's cached bounds; an Attribute Statistic of the positions, which also sorts them for
+    its median, tripled a 1M-Gaussian live update.)"""
     nodes, links = tree.nodes, tree.links
-    statistic = nodes.new("GeometryNodeAttributeStatistic")
-    statistic.data_type = "FLOAT_VECTOR"
-    statistic.domain = "POINT"
-    links.new(geometry, statistic.inputs["Geometry"])
-    links.new(nodes.new("GeometryNodeInputPosition").outputs["Position"], compat.enabled_input(statistic, "Attribute"))
+    box = nodes.new("GeometryNodeBoundBox")
+    links.new(geometry, box.inputs["Geometry"])
     line = nodes.new("GeometryNodeMeshLine")
     line.mode = "END_POINTS"
     line.inputs["Count"].default_value = 2
-    links.new(compat.enabled_output(statistic, "Min"), line.inputs["Start Location"])
-    links.new(compat.enabled_output(statistic, "Max"), line.inputs["Offset"])  # the end point, in this mode
+    links.new(box.outputs["Min"], line.inputs["Start Location"])
+    links.new(box.outputs["Max"], line.inputs["Offset"])  # the end point, in this mode
     loose = nodes.new("GeometryNodeDeleteGeometry")
     loose.domain = "EDGE"
     loose.mode = "EDGE_FACE"  # the edge goes, its two vertices stay
