@@ -192,7 +192,8 @@ void read_weights(const json& manifest, KerasModel& m) {
       if (count > (bytes.size() - offset) / 4)
         throw InputError(m.path + ": weight shards are shorter than the manifest says (truncated download?)");
       kw.values.resize(count);
-      std::memcpy(kw.values.data(), bytes.data() + offset, 4 * count);
+      if (count > 0)  // an empty weight's data() may be null, which memcpy must not get
+        std::memcpy(kw.values.data(), bytes.data() + offset, 4 * count);
       offset += 4 * count;
       m.weights[name] = std::move(kw);
     }
