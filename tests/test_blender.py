@@ -191,14 +191,28 @@ def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None):
     return results
 
 
+def assert_same_splats(tmp_path, first, second):
+    """Two .blend files, read back by another Blender, hold the same splat attributes, rest copies
+    and handles, bit for bit."""
+    import numpy as np
+
+    dumps = []
+    for i, path in enumerate((first, second)):
+        target = tmp_path / f"dump_{i}.npz"
+        blender(tmp_path, "--factory-startup", path, "--python", CHECKS / "dump_splats.py", "--", target)
+        dumps.append(np.load(target))
+    a, b = dumps
+    assert sorted(a.files) == sorted(b.files) and any(k.endswith("/rest") for k in a.files)
+    for key in a.files:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
 @needs_xvfb
 def test_saving_and_opening_files_while_a_refinement_runs_loses_nothing(tmp_path, addon_zip):
     """A file saved while Refine runs holds the whole unrefined splat; opening a file while it runs
     stops the job (no worker thread left, state "cancelled") and nothing writes into the opened
     splat afterwards. The saved files, read back by another Blender, hold every attribute and
     handle exactly as before the refinement."""
-    import numpy as np
-
     results = window_results(tmp_path, addon_zip, "window_refine_files.py", tmp_path / "files", timeout=300)
     assert results["steps"][-1] == "still_untouched"
     assert results["refine_invoke"] == ["RUNNING_MODAL"]
@@ -207,16 +221,7 @@ def test_saving_and_opening_files_while_a_refinement_runs_loses_nothing(tmp_path
     assert results["during"] == results["deformed"]
     assert results["threads_after_open"] == [] and results["state_after_open"] == "cancelled"
     assert results["opened"] == results["opened_later"] == results["deformed"]
-    dumps = []
-    for name in ("deformed", "during"):
-        target = tmp_path / f"{name}.npz"
-        blender(tmp_path, "--factory-startup", results[f"{name}_file"], "--python", CHECKS / "dump_splats.py",
-                "--", target)
-        dumps.append(np.load(target))
-    deformed, during = dumps
-    assert sorted(deformed.files) == sorted(during.files) and any(k.endswith("/rest") for k in deformed.files)
-    for key in deformed.files:
-        np.testing.assert_array_equal(deformed[key], during[key], err_msg=key)
+    assert_same_splats(tmp_path, results["deformed_file"], results["during_file"])
 
 
 @needs_xvfb
@@ -224,8 +229,6 @@ def test_quitting_while_a_refinement_runs_exits_at_once_and_keeps_the_whole_spla
     """File > Quit while Refine runs: Blender exits at once with status 0 (no worker keeps it
     alive), and the quit.blend it writes holds the deformed splat exactly, unrefined."""
     import time
-
-    import numpy as np
 
     temp = tmp_path / "tmp"
     temp.mkdir()
@@ -238,15 +241,7 @@ def test_quitting_while_a_refinement_runs_exits_at_once_and_keeps_the_whole_spla
     assert exited - results["quit_at"] < 30  # a 3000-iteration refinement would take minutes
     quit_file = temp / "quit.blend"
     assert quit_file.is_file(), sorted(p.name for p in temp.iterdir())
-    dumps = []
-    for name, path in (("deformed", results["deformed_file"]), ("quit", quit_file)):
-        target = tmp_path / f"{name}.npz"
-        blender(tmp_path, "--factory-startup", path, "--python", CHECKS / "dump_splats.py", "--", target)
-        dumps.append(np.load(target))
-    deformed, quit_state = dumps
-    assert sorted(deformed.files) == sorted(quit_state.files) and any(k.endswith("/rest") for k in deformed.files)
-    for key in deformed.files:
-        np.testing.assert_array_equal(deformed[key], quit_state[key], err_msg=key)
+    assert_same_splats(tmp_path, results["deformed_file"], quit_file)
 
 
 @needs_xvfb

@@ -25,7 +25,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import run_steps, view3d  # noqa: E402
+from window_steps import enable_addon, in_view, run_steps, slow_refine  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
@@ -52,17 +52,9 @@ def refine_threads():
 
 
 def deform_and_save():
-    import addon_utils
-
-    assert addon_utils.enable("arap_gs", default_set=True) is not None
-    prefs = bpy.context.preferences.addons["arap_gs"].preferences
-    # Long enough to be caught running (seconds), with no prior to download or load.
-    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 3000, 96, 6
-    window, area, regions = view3d()
+    enable_addon(**slow_refine())
     bpy.data.objects["Figure.drag"].location.z += 0.15
-    bpy.context.view_layer.objects.active = bpy.data.objects["Figure"]
-    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
-        assert bpy.ops.arap_gs.deform() == {"FINISHED"}
+    assert in_view(lambda: bpy.ops.arap_gs.deform(), "Figure") == {"FINISHED"}
     RESULTS["deformed"] = figure_digest()
     path = os.path.join(OUT, "deformed.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
@@ -70,9 +62,8 @@ def deform_and_save():
 
 
 def start_refine():
-    window, area, regions = view3d()
-    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
-        RESULTS["refine_invoke"] = list(bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"))
+    RESULTS["refine_invoke"] = list(in_view(lambda: bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"),
+                                            "Figure"))
     RESULTS["refine_started"] = time.monotonic()
 
 

@@ -16,6 +16,30 @@ def view3d():
     return window, area, {r.type: r for r in area.regions}
 
 
+def enable_addon(**preferences):
+    """Enables the installed add-on and sets the named preferences of it."""
+    import addon_utils
+
+    assert addon_utils.enable("arap_gs", default_set=True) is not None
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    for name, value in preferences.items():
+        setattr(prefs, name, value)
+    return prefs
+
+
+def slow_refine(iterations=3000):
+    """Refine preferences that keep a refinement running for seconds, with no prior to load."""
+    return {"prior": "none", "refine_iterations": iterations, "refine_size": 96, "refine_orbit": 6}
+
+
+def in_view(function, active):
+    """``function()`` with the largest 3D view as context and the object ``active`` active."""
+    bpy.context.view_layer.objects.active = bpy.data.objects[active]
+    window, area, regions = view3d()
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        return function()
+
+
 def screenshot(path):
     window, area, _ = view3d()
     with bpy.context.temp_override(window=window, area=area):

@@ -23,7 +23,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import run_steps, view3d  # noqa: E402
+from window_steps import enable_addon, in_view, run_steps, slow_refine  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
@@ -51,14 +51,6 @@ def refine_threads():
     return sorted(t.name for t in threading.enumerate() if t.name == "arap_gs refine" and t.is_alive())
 
 
-def in_view(function, active):
-    """Calls ``function()`` with the 3D view as context and ``active`` the active object."""
-    bpy.context.view_layer.objects.active = bpy.data.objects[active]
-    window, area, regions = view3d()
-    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
-        return function()
-
-
 def refused(function, active):
     """The message with which ``function`` (an operator call or an API call) is refused, or None."""
     try:
@@ -69,12 +61,8 @@ def refused(function, active):
 
 
 def deform_both_and_save():
-    import addon_utils
-
-    assert addon_utils.enable("arap_gs", default_set=True) is not None
-    prefs = bpy.context.preferences.addons["arap_gs"].preferences
     # Seconds each (both still running when the edits below are tried), no prior to load.
-    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 1500, 96, 6
+    enable_addon(**slow_refine(1500))
     bpy.data.objects["Figure.drag"].location.z += 0.15
     bpy.data.objects["Bar.drag"].location.z += 0.1
     for name in SPLATS:
