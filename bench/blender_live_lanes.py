@@ -17,11 +17,11 @@ import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
 sys.path.insert(0, str(ROOT / "bench"))
-import launch  # noqa: E402
-import table  # noqa: E402
 from json_out import write_json  # noqa: E402
+from lane_runs import lanes_named, run_in_lane  # noqa: E402
+
+PROG = "blender_live_lanes.py"
 
 TARGETS_S = {100_000: 0.030, 1_000_000: 0.100}  # per live step, solve + writes + Blender's update
 
@@ -35,28 +35,12 @@ def parse():
     return p.parse_args()
 
 
-def run_lane(lane, counts, steps, work):
-    problem = lane.problem()
-    if problem:
-        sys.exit(f"blender_live_lanes.py: lane {lane.id} cannot run: {problem}")
-    out = pathlib.Path(work) / f"{lane.id}.json"
-    addon = launch.checkout_path(lane, ROOT / "addon")
-    args = ["--counts", *map(str, counts), "--steps", str(steps), "--out", str(out)]
-    proc = launch.run(lane, ROOT / "bench" / "blender_live.py", args, work, env={"ARAPGS_ADDON_PATH": str(addon)},
-                      timeout=3600)
-    if proc.returncode != 0 or not out.is_file():
-        sys.exit(f"blender_live_lanes.py: lane {lane.id} failed:\n{proc.stdout[-4000:]}")
-    return json.loads(out.read_text())
-
-
 def main():
     args = parse()
-    lanes = {lane.id: lane for lane in table.lanes()}
-    unknown = [name for name in args.lanes if name not in lanes]
-    if unknown:
-        sys.exit(f"blender_live_lanes.py: unknown lanes {unknown}; known: {sorted(lanes)}")
+    lanes = lanes_named(args.lanes, PROG)
+    lane_args = ["--counts", *map(str, args.counts), "--steps", str(args.steps)]
     with tempfile.TemporaryDirectory(prefix="arapgs_live_") as work:
-        results = {name: run_lane(lanes[name], args.counts, args.steps, work) for name in args.lanes}
+        results = {lane.id: run_in_lane(lane, "blender_live.py", lane_args, work, PROG) for lane in lanes}
     comparison = []
     for n in args.counts:
         row = {"gaussians": n, "target_step_s": TARGETS_S.get(n)}

@@ -18,11 +18,11 @@ import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
 sys.path.insert(0, str(ROOT / "bench"))
-import launch  # noqa: E402
-import table  # noqa: E402
 from json_out import write_json  # noqa: E402
+from lane_runs import lanes_named, run_in_lane  # noqa: E402
+
+PROG = "blender_memory_lanes.py"
 
 
 def parse():
@@ -33,27 +33,12 @@ def parse():
     return p.parse_args()
 
 
-def run_lane(lane, count, work):
-    problem = lane.problem()
-    if problem:
-        sys.exit(f"blender_memory_lanes.py: lane {lane.id} cannot run: {problem}")
-    out = pathlib.Path(work) / f"{lane.id}.json"
-    addon = launch.checkout_path(lane, ROOT / "addon")
-    proc = launch.run(lane, ROOT / "bench" / "blender_memory.py", ["--count", str(count), "--out", str(out)], work,
-                      env={"ARAPGS_ADDON_PATH": str(addon)}, timeout=3600)
-    if proc.returncode != 0 or not out.is_file():
-        sys.exit(f"blender_memory_lanes.py: lane {lane.id} failed:\n{proc.stdout[-4000:]}")
-    return json.loads(out.read_text())
-
-
 def main():
     args = parse()
-    lanes = {lane.id: lane for lane in table.lanes()}
-    unknown = [name for name in args.lanes if name not in lanes]
-    if unknown:
-        sys.exit(f"blender_memory_lanes.py: unknown lanes {unknown}; known: {sorted(lanes)}")
+    lanes = lanes_named(args.lanes, PROG)
     with tempfile.TemporaryDirectory(prefix="arapgs_memory_") as work:
-        results = {name: run_lane(lanes[name], args.count, work) for name in args.lanes}
+        results = {lane.id: run_in_lane(lane, "blender_memory.py", ["--count", str(args.count)], work, PROG)
+                   for lane in lanes}
     summary = [{"lane": name, "storage": r["storage"], "scene_mib": r["scene_mib"], "peak_rss_mib": r["peak_rss_mib"],
                 "peak_over_scene": r["peak_over_scene"], "baseline_rss_mib": r["baseline_rss_mib"],
                 "peak_above_baseline_over_scene": r["peak_above_baseline_over_scene"]}
