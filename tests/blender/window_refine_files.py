@@ -25,7 +25,8 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import enable_addon, in_view, run_steps, slow_refine  # noqa: E402
+from window_steps import deform_figure_and_save, enable_addon, run_steps, slow_refine  # noqa: E402
+from window_steps import start_refine as start_figure_refine  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
@@ -53,17 +54,12 @@ def refine_threads():
 
 def deform_and_save():
     enable_addon(**slow_refine())
-    bpy.data.objects["Figure.drag"].location.z += 0.15
-    assert in_view(lambda: bpy.ops.arap_gs.deform(), "Figure") == {"FINISHED"}
+    RESULTS["deformed_file"] = deform_figure_and_save(OUT)
     RESULTS["deformed"] = figure_digest()
-    path = os.path.join(OUT, "deformed.blend")
-    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
-    RESULTS["deformed_file"] = path
 
 
 def start_refine():
-    RESULTS["refine_invoke"] = list(in_view(lambda: bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"),
-                                            "Figure"))
+    RESULTS["refine_invoke"] = start_figure_refine("Figure")
     RESULTS["refine_started"] = time.monotonic()
 
 

@@ -21,7 +21,8 @@ import time
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from window_steps import enable_addon, in_view, run_steps, slow_refine  # noqa: E402
+from window_steps import deform_figure_and_save, enable_addon, run_steps, slow_refine  # noqa: E402
+from window_steps import start_refine as start_figure_refine  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 OUT = ARGS[ARGS.index("--out") + 1]
@@ -30,18 +31,13 @@ RESULTS = {"steps": []}
 
 def deform_and_save():
     enable_addon(**slow_refine())
-    bpy.data.objects["Figure.drag"].location.z += 0.15
-    # With an undo step, as a click on Deform makes: Blender writes quit.blend from the last
-    # undo step's memory file, so without one it would hold the file as opened.
-    assert in_view(lambda: bpy.ops.arap_gs.deform("EXEC_DEFAULT", True), "Figure") == {"FINISHED"}
-    path = os.path.join(OUT, "deformed.blend")
-    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
-    RESULTS["deformed_file"] = path
+    # Deform makes an undo step, as a click does: Blender writes quit.blend from the last undo
+    # step's memory file, so without one it would hold the file as opened.
+    RESULTS["deformed_file"] = deform_figure_and_save(OUT)
 
 
 def start_refine():
-    RESULTS["refine_invoke"] = list(in_view(lambda: bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"),
-                                            "Figure"))
+    RESULTS["refine_invoke"] = start_figure_refine("Figure")
 
 
 def quit_while_refining():

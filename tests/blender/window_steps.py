@@ -40,6 +40,21 @@ def in_view(function, active):
         return function()
 
 
+def deform_figure_and_save(out):
+    """The sample's Figure deformed (its drag handle raised, Deform with an undo step, as a click
+    makes) and the session saved as a copy into OUT/deformed.blend; returns that path."""
+    bpy.data.objects["Figure.drag"].location.z += 0.15
+    assert in_view(lambda: bpy.ops.arap_gs.deform("EXEC_DEFAULT", True), "Figure") == {"FINISHED"}
+    path = os.path.join(out, "deformed.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path, copy=True)
+    return path
+
+
+def start_refine(name):
+    """Refine of ``name`` started as the button does (modal, a worker thread); what invoke returned."""
+    return list(in_view(lambda: bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"), name))
+
+
 def screenshot(path):
     window, area, _ = view3d()
     with bpy.context.temp_override(window=window, area=area):
