@@ -195,19 +195,19 @@ void bind_scene(py::module_& m) {
 
   m.def(
       "read_ply",
-      [](const std::string& path, bool drop_nonfinite) {
+      [](const std::string& path, bool drop_nonfinite, int64_t max_gaussians) {
         PlyReadInfo info;
         std::shared_ptr<Scene> s;
         {
           py::gil_scoped_release release;
-          s = std::make_shared<Scene>(read_ply(path, PlyReadOptions{drop_nonfinite}, &info));
+          s = std::make_shared<Scene>(read_ply(path, PlyReadOptions{drop_nonfinite, max_gaussians}, &info));
         }
         py::dict d;
         d["format"] = info.format;
         d["dropped_nonfinite"] = info.dropped_nonfinite;
         return py::make_tuple(s, d);
       },
-      py::arg("path"), py::arg("drop_nonfinite") = false);
+      py::arg("path"), py::arg("drop_nonfinite") = false, py::arg("max_gaussians") = -1);
   m.def(
       "moved_rows",
       [](const Scene& original, const Scene& deformed, double threshold) {

@@ -25,12 +25,13 @@ void bind_scene_file(py::module_& m) {
       py::arg("path"), "The format an output name asks for.");
   m.def(
       "read_scene",
-      [](const std::string& path, bool drop_nonfinite, int lod_level) {
+      [](const std::string& path, bool drop_nonfinite, int lod_level, int64_t max_gaussians) {
         SceneReadInfo info;
         std::shared_ptr<GaussianScene> s;
         {
           py::gil_scoped_release release;
-          s = std::make_shared<GaussianScene>(read_scene(path, SceneReadOptions{drop_nonfinite, lod_level}, &info));
+          s = std::make_shared<GaussianScene>(
+              read_scene(path, SceneReadOptions{drop_nonfinite, lod_level, max_gaussians}, &info));
         }
         py::dict d;
         d["format"] = scene_format_name(info.format);
@@ -39,7 +40,7 @@ void bind_scene_file(py::module_& m) {
         d["lod_levels"] = info.lod_levels;
         return py::make_tuple(s, d);
       },
-      py::arg("path"), py::arg("drop_nonfinite") = false, py::arg("lod_level") = -1);
+      py::arg("path"), py::arg("drop_nonfinite") = false, py::arg("lod_level") = -1, py::arg("max_gaussians") = -1);
   m.def(
       "write_scene",
       [](const GaussianScene& s, const std::string& path, const std::string& format, int sh_degree, bool ascii,

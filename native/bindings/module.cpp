@@ -2,15 +2,17 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings/bind.hpp"
+#include "bindings/error_translation.hpp"
 #include "core/errors.hpp"
 
 namespace py = pybind11;
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "ARAP-GS native engine (see arap_gs for the documented Python API)";
-  py::register_exception<arapgs::SolverError>(m, "SolverError", PyExc_RuntimeError);
-  py::register_exception<arapgs::Cancelled>(m, "Cancelled", PyExc_RuntimeError);
-  py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
+  auto& solver_error = py::register_exception<arapgs::SolverError>(m, "SolverError", PyExc_RuntimeError);
+  auto& cancelled = py::register_exception<arapgs::Cancelled>(m, "Cancelled", PyExc_RuntimeError);
+  auto& output_error = py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);
+  arapgs::py_bind::register_error_translation(solver_error.ptr(), cancelled.ptr(), output_error.ptr());
   arapgs::py_bind::bind_scene(m);
   arapgs::py_bind::bind_camera(m);
   arapgs::py_bind::bind_spatial(m);

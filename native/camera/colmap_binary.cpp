@@ -7,6 +7,7 @@
 #include "camera/colmap_camera_model.hpp"
 #include "camera/colmap_model.hpp"
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace arapgs {
 
@@ -17,7 +18,7 @@ namespace {
 class ByteReader {
  public:
   explicit ByteReader(const std::string& path) : path_(path) {
-    if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+    require_regular_file(path);
     std::ifstream f(path, std::ios::binary | std::ios::ate);
     if (!f) throw InputError(path + ": cannot open file");
     bytes_.resize(size_t(f.tellg()));

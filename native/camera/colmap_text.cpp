@@ -4,6 +4,7 @@
 #include "camera/colmap_camera_model.hpp"
 #include "camera/colmap_model.hpp"
 #include "camera/text_lines.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -11,13 +12,13 @@ namespace {
 
 ColmapCameraEntry parse_camera_line(const TextLines& in, const std::string& line) {
   const auto t = split_tokens(line);
-  if (t.size() < 4) in.fail("expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS[], got '" + line + "'");
+  if (t.size() < 4) in.fail("expected CAMERA_ID MODEL WIDTH HEIGHT PARAMS[], got " + quote_bytes(line));
   ColmapCameraEntry c;
   c.id = static_cast<int32_t>(in.to_int(t[0], "CAMERA_ID"));
   c.model = std::string(t[1]);
   const ColmapCameraModel* model = find_colmap_model(c.model);
   if (!model)
-    in.fail("unknown camera model '" + c.model + "' (known: " + known_colmap_models() + ")");
+    in.fail("unknown camera model " + quote_bytes(c.model) + " (known: " + known_colmap_models() + ")");
   // Checked before narrowing to int, where 2^40 + 64 would become a plausible 64.
   const int64_t width = in.to_int(t[2], "WIDTH"), height = in.to_int(t[3], "HEIGHT");
   if (width <= 0 || height <= 0) in.fail("image size must be positive, got " + line);

@@ -6,6 +6,9 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
+#include "core/json_limits.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -14,17 +17,19 @@ namespace {
 // nlohmann messages start with "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
 std::string without_exception_tag(const std::string& what) {
   const size_t close = what.find("] ");
-  return close == std::string::npos ? what : what.substr(close + 2);
+  return excerpt(close == std::string::npos ? what : what.substr(close + 2));
 }
 
 }  // namespace
 
 Json read_json_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  check_json_nesting(text.data(), text.size(), path);
   try {
-    return Json::parse(in);
+    return Json::parse(text);
   } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(path + ": malformed JSON: " + without_exception_tag(e.what()));
   }
@@ -33,7 +38,7 @@ Json read_json_file(const std::string& path) {
 std::optional<double> optional_number(const Json& obj, const char* key, const std::string& where) {
   auto it = obj.find(key);
   if (it == obj.end() || it->is_null()) return std::nullopt;
-  if (!it->is_number()) throw InputError(where + ": '" + key + "' must be a number, got " + it->dump());
+  if (!it->is_number()) throw InputError(where + ": '" + key + "' must be a number, got " + excerpt(it->dump(), kMaxQuotedBytes));
   const double v = it->get<double>();
   if (!std::isfinite(v)) throw InputError(where + ": '" + key + "' must be finite");
   return v;
@@ -48,7 +53,7 @@ double required_number(const Json& obj, const char* key, const std::string& wher
 std::optional<std::string> optional_string(const Json& obj, const char* key, const std::string& where) {
   auto it = obj.find(key);
   if (it == obj.end() || it->is_null()) return std::nullopt;
-  if (!it->is_string()) throw InputError(where + ": '" + key + "' must be a string, got " + it->dump());
+  if (!it->is_string()) throw InputError(where + ": '" + key + "' must be a string, got " + excerpt(it->dump(), kMaxQuotedBytes));
   return it->get<std::string>();
 }
 
@@ -66,7 +71,7 @@ Eigen::MatrixXd required_matrix(const Json& obj, const char* key, int rows, int 
     const Json& row = vector ? *it : (*it)[r];
     if (!row.is_array() || int(row.size()) != cols) throw InputError(want.str());
     for (int c = 0; c < cols; ++c) {
-      if (!row[c].is_number()) throw InputError(want.str() + ", got " + row[c].dump());
+      if (!row[c].is_number()) throw InputError(want.str() + ", got " + excerpt(row[c].dump(), kMaxQuotedBytes));
       m(r, c) = row[c].get<double>();
       if (!std::isfinite(m(r, c))) throw InputError(want.str() + " (non-finite value)");
     }

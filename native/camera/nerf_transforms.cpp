@@ -9,6 +9,7 @@
 #include "camera/colmap_camera_model.hpp"
 #include "camera/json_file.hpp"
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -88,8 +89,8 @@ void check_model(const NerfIntrinsics& k, const std::string& where) {
   const std::string& m = *k.model;
   if (m != "OPENCV" && m != "OPENCV_FISHEYE" && m != "PINHOLE" && m != "SIMPLE_PINHOLE" &&
       m != "SIMPLE_RADIAL" && m != "RADIAL")
-    throw InputError(where + ": unsupported camera_model '" + m +
-                     "' (supported: PINHOLE, SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE)");
+    throw InputError(where + ": unsupported camera_model " + quote_bytes(m) +
+                     " (supported: PINHOLE, SIMPLE_PINHOLE, SIMPLE_RADIAL, RADIAL, OPENCV, OPENCV_FISHEYE)");
 }
 
 void set_pose(Camera& cam, const Json& frame, const std::string& where) {

@@ -5,11 +5,13 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
 TextLines::TextLines(const std::string& path) : path_(path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": file not found");
+  require_regular_file(path);
   in_.open(path, std::ios::binary);
   if (!in_) throw InputError(path + ": cannot open file");
 }
@@ -39,7 +41,7 @@ double TextLines::to_double(std::string_view t, const char* what) const {
   const char* begin = t.data() + (!t.empty() && t[0] == '+' ? 1 : 0);
   auto r = std::from_chars(begin, end, v);
   if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-    fail(std::string(what) + ": expected a finite number, got '" + std::string(t) + "'");
+    fail(std::string(what) + ": expected a finite number, got " + quote_bytes(t));
   return v;
 }
 
@@ -48,7 +50,7 @@ int64_t TextLines::to_int(std::string_view t, const char* what) const {
   const char* end = t.data() + t.size();
   auto r = std::from_chars(t.data(), end, v);
   if (r.ec != std::errc() || r.ptr != end)
-    fail(std::string(what) + ": expected an integer, got '" + std::string(t) + "'");
+    fail(std::string(what) + ": expected an integer, got " + quote_bytes(t));
   return v;
 }
 

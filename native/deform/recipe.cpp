@@ -7,6 +7,8 @@
 #include <set>
 
 #include "core/errors.hpp"
+#include "core/json_limits.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -22,26 +24,26 @@ void check_keys(const json& j, const std::string& where, const std::set<std::str
     if (!allowed.count(it.key())) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(where, "unknown key '" + it.key() + "' (known: " + list + ")");
+      fail(where, "unknown key " + quote_bytes(it.key()) + " (known: " + list + ")");
     }
 }
 
 double get_number(const json& j, const std::string& where) {
-  if (!j.is_number()) fail(where, "must be a number, got " + j.dump());
+  if (!j.is_number()) fail(where, "must be a number, got " + excerpt(j.dump(), kMaxQuotedBytes));
   const double v = j.get<double>();
   if (!std::isfinite(v)) fail(where, "must be finite");
   return v;
 }
 
 int64_t get_integer(const json& j, const std::string& where, int64_t lo, int64_t hi) {
-  if (!j.is_number_integer() && !j.is_number_unsigned()) fail(where, "must be an integer, got " + j.dump());
+  if (!j.is_number_integer() && !j.is_number_unsigned()) fail(where, "must be an integer, got " + excerpt(j.dump(), kMaxQuotedBytes));
   const int64_t v = j.get<int64_t>();
   if (v < lo || v > hi) fail(where, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
   return v;
 }
 
 Eigen::Vector3d get_vec3(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3) fail(where, "must be an array of 3 numbers, got " + j.dump());
+  if (!j.is_array() || j.size() != 3) fail(where, "must be an array of 3 numbers, got " + excerpt(j.dump(), kMaxQuotedBytes));
   return Eigen::Vector3d(get_number(j[0], where + "[0]"), get_number(j[1], where + "[1]"), get_number(j[2], where + "[2]"));
 }
 
@@ -49,7 +51,7 @@ std::string get_choice(const json& j, const std::string& where, const std::set<s
   if (!j.is_string() || !choices.count(j.get<std::string>())) {
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-    fail(where, "must be one of " + list + ", got " + j.dump());
+    fail(where, "must be one of " + list + ", got " + excerpt(j.dump(), kMaxQuotedBytes));
   }
   return j.get<std::string>();
 }
@@ -112,10 +114,11 @@ std::vector<Handle> parse_handle_list(const json& j, const std::string& where) {
 }
 
 json parse_text(const std::string& text, const std::string& source) {
+  check_json_nesting(text.data(), text.size(), source);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    throw InputError(source + ": not valid JSON (" + e.what() + ")");
+    throw InputError(source + ": not valid JSON (" + excerpt(e.what()) + ")");
   }
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 #include "core/sh_basis.hpp"
 #include "formats/compressed_ply_layout.hpp"
 #include "formats/format_io.hpp"
@@ -50,12 +51,12 @@ void check_elements(const PlyHeader& h, const std::string& path) {
                      format_word(h.format));
   for (const auto& e : h.elements) {
     if (e.name != "chunk" && e.name != "vertex" && e.name != "sh")
-      throw InputError(path + ": compressed PLY has only chunk, vertex and sh elements, but this file has '" +
-                       e.name + "'");
+      throw InputError(path + ": compressed PLY has only chunk, vertex and sh elements, but this file has " +
+                       quote_bytes(e.name));
     if (e.has_list())
-      throw InputError(path + ": compressed PLY element '" + e.name + "' has a list property");
+      throw InputError(path + ": compressed PLY element " + quote_bytes(e.name) + " has a list property");
     if (h.find_element(e.name) != &e)
-      throw InputError(path + ": compressed PLY declares the element '" + e.name + "' twice");
+      throw InputError(path + ": compressed PLY declares the element " + quote_bytes(e.name) + " twice");
   }
   if (!h.find_element("vertex")) throw InputError(path + ": compressed PLY has no 'vertex' element");
 }
@@ -66,13 +67,13 @@ size_t property_offset(const PlyElementDecl& e, const std::string& name, ScalarT
   for (const auto& p : e.properties) {
     if (p.name == name) {
       if (p.type != type)
-        throw InputError(path + ": compressed PLY property '" + e.name + "." + name + "' has type " +
+        throw InputError(path + ": compressed PLY property " + quote_bytes(e.name + "." + name) + " has type " +
                          scalar_ply_name(p.type) + "; expected " + scalar_ply_name(type));
       return offset;
     }
     offset += scalar_size(p.type);
   }
-  throw InputError(path + ": compressed PLY element '" + e.name + "' lacks the property '" + name + "'");
+  throw InputError(path + ": compressed PLY element " + quote_bytes(e.name) + " lacks the property " + quote_bytes(name));
 }
 
 void bind_chunk_properties(const PlyElementDecl& e, CompressedBody& body, const std::string& path) {
@@ -213,12 +214,13 @@ int sh_degree_for_columns(int columns) { return columns == 0 ? 0 : columns == 9 
 
 }  // namespace
 
-GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo& info) {
+GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo& info, DecodeBudget& budget) {
   MappedFile file(path);
   const PlyHeader h = parse_ply_header(file.data(), file.size(), path);
   const CompressedBody body =
       describe_body(h, reinterpret_cast<const uint8_t*>(file.data()), file.size(), path);
 
+  budget.admit(body.splats, sh_degree_for_columns(body.sh_columns), file.size());
   GaussianScene scene;
   scene.allocate(body.splats, sh_degree_for_columns(body.sh_columns), false);
 #pragma omp parallel for schedule(static)

@@ -1,6 +1,6 @@
 // The per-format readers and writers behind read_scene / write_scene
-// (scene_file.hpp). Each reader returns a scene in the engine's convention and
-// names `path` in every error; each writer takes a scene whose SH degree the
+// (scene_file.hpp). Each reader returns a scene in the engine's convention, names
+// `path` in every error and admits its count to the budget before allocating it; each writer takes a scene whose SH degree the
 // format can hold (write_scene cuts it first) and writes through a temporary name.
 #pragma once
 
@@ -8,19 +8,20 @@
 
 #include "core/gaussian_scene.hpp"
 #include "formats/scene_file.hpp"
+#include "io/decode_budget.hpp"
 
 namespace arapgs {
 
-GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo& info);
+GaussianScene read_compressed_ply(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
 void write_compressed_ply(const GaussianScene& scene, const std::string& path);
 
-GaussianScene read_splat(const std::string& path, SceneReadInfo& info);
+GaussianScene read_splat(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
 void write_splat(const GaussianScene& scene, const std::string& path);
 
-GaussianScene read_spz(const std::string& path, SceneReadInfo& info);
+GaussianScene read_spz(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
 void write_spz(const GaussianScene& scene, const std::string& path, int version);
 
-GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info);
+GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info, DecodeBudget& budget);
 void write_sog(const GaussianScene& scene, const std::string& path);
 
 // The highest SH degree each format holds (PLY 3, .splat 0, SPZ 3 in v3 and 4 in

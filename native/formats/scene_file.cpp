@@ -6,6 +6,7 @@
 #include "core/errors.hpp"
 #include "formats/format_io.hpp"
 #include "io/nonfinite_rows.hpp"
+#include "io/decode_budget.hpp"
 #include "io/ply_io.hpp"
 
 namespace arapgs {
@@ -41,25 +42,71 @@ int max_sh_degree(SceneFormat format) {
   }
 }
 
-GaussianScene read_scene(const std::string& path, const SceneReadOptions& options, SceneReadInfo* info_out) {
-  SceneReadInfo info;
-  info.format = detect_scene_format(path);
-  GaussianScene scene;
-  switch (info.format) {
-    case SceneFormat::Ply: {
-      PlyReadInfo ply;
-      scene = read_ply(path, PlyReadOptions{options.drop_nonfinite}, &ply);
-      info.detail = ply.format;
-      info.dropped_nonfinite = ply.dropped_nonfinite;
-      break;
-    }
-    case SceneFormat::CompressedPly: scene = read_compressed_ply(path, info); break;
-    case SceneFormat::Splat: scene = read_splat(path, info); break;
-    case SceneFormat::Spz: scene = read_spz(path, info); break;
-    case SceneFormat::Sog: scene = read_sog(path, options.lod_level, info); break;
+namespace {
+
+const char* budget_name(SceneFormat format) {
+  switch (format) {
+    case SceneFormat::Ply: return "PLY";
+    case SceneFormat::CompressedPly: return "compressed PLY";
+    case SceneFormat::Splat: return ".splat";
+    case SceneFormat::Spz: return "SPZ";
+    case SceneFormat::Sog: return "SOG";
   }
-  if (info.format != SceneFormat::Ply)
-    info.dropped_nonfinite = handle_nonfinite_rows(scene, options.drop_nonfinite, path);
+  return "splat";
+}
+
+// The compressed formats decode to a multiple of their size; the others store a fixed
+// number of bytes per Gaussian (io/decode_budget.hpp).
+double decode_ratio(SceneFormat format) {
+  return format == SceneFormat::Spz || format == SceneFormat::Sog ? kCompressedDecodeRatio : 0;
+}
+
+GaussianScene read_as(SceneFormat format, const std::string& path, const SceneReadOptions& options,
+                      SceneReadInfo& info) {
+  info = SceneReadInfo{};
+  info.format = format;
+  if (format == SceneFormat::Ply) {
+    PlyReadInfo ply;
+    GaussianScene scene = read_ply(path, PlyReadOptions{options.drop_nonfinite, options.max_gaussians}, &ply);
+    info.detail = ply.format;
+    info.dropped_nonfinite = ply.dropped_nonfinite;
+    return scene;
+  }
+  DecodeBudget budget(path, budget_name(format), decode_ratio(format), options.max_gaussians);
+  GaussianScene scene;
+  try {
+    switch (format) {
+      case SceneFormat::Ply: break;
+      case SceneFormat::CompressedPly: scene = read_compressed_ply(path, info, budget); break;
+      case SceneFormat::Splat: scene = read_splat(path, info, budget); break;
+      case SceneFormat::Spz: scene = read_spz(path, info, budget); break;
+      case SceneFormat::Sog: scene = read_sog(path, options.lod_level, info, budget); break;
+    }
+  } catch (const std::bad_alloc&) {
+    budget.out_of_memory();
+  }
+  info.dropped_nonfinite = handle_nonfinite_rows(scene, options.drop_nonfinite, path);
+  return scene;
+}
+
+}  // namespace
+
+GaussianScene read_scene(const std::string& path, const SceneReadOptions& options, SceneReadInfo* info_out) {
+  if (options.max_gaussians < -1)
+    throw InputError("max_gaussians: expected a count >= 0 (or -1 for the memory rule), got " +
+                     std::to_string(options.max_gaussians));
+  const SceneFormat format = detect_scene_format(path);
+  SceneReadInfo info;
+  GaussianScene scene;
+  try {
+    scene = read_as(format, path, options, info);
+  } catch (const InputError&) {
+    // .splat has no magic: a record whose first bytes happen to spell another format's
+    // magic (gzip's 1f 8b is about 1 in 65,536 files) is still a .splat file when the
+    // name and the size say so and that format cannot read it.
+    if (format == SceneFormat::Splat || !looks_like_splat_file(path)) throw;
+    scene = read_as(SceneFormat::Splat, path, options, info);
+  }
   if (info_out) *info_out = info;
   return scene;
 }

@@ -19,6 +19,9 @@ namespace arapgs {
 struct SceneReadOptions {
   bool drop_nonfinite = false;  // drop Gaussians with NaN/Inf instead of failing
   int lod_level = -1;           // SOG level-of-detail sets: the level to read; -1 = the finest
+  // The memory rule (io/decode_budget.hpp): -1 applies it; N >= 0 accepts at most N
+  // Gaussians whatever the file's size.
+  int64_t max_gaussians = -1;
 };
 
 struct SceneReadInfo {

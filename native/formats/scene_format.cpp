@@ -1,14 +1,20 @@
 #include "formats/scene_format.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
+#include "io/ply_header.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 namespace {
@@ -31,29 +37,44 @@ bool is_directory(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-bool is_regular_file(const std::string& path) {
+bool exists(const std::string& path) {
   struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  return ::stat(path.c_str(), &st) == 0;
 }
 
-// The first bytes of a file, enough to tell the formats apart (a PLY header up to its
-// end_header fits in 64 KiB for every real file; a longer one is still read as PLY).
+// The first `bytes` bytes of a regular file and its size. O_NONBLOCK and the check on
+// the open descriptor: a FIFO swapped in after the caller's check still cannot block.
 std::string head_of(const std::string& path, size_t bytes, long long* file_size) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
-  std::string head(bytes, '\0');
-  head.resize(std::fread(head.data(), 1, bytes, f));
-  std::fseek(f, 0, SEEK_END);
-  *file_size = std::ftell(f);
-  std::fclose(f);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(path + ": not a regular file");
+  }
+  *file_size = static_cast<long long>(st.st_size);
+  std::string head(std::min<size_t>(bytes, size_t(st.st_size)), '\0');
+  size_t got = 0;
+  while (got < head.size()) {
+    const ssize_t n = ::read(fd, head.data() + got, head.size() - got);
+    if (n <= 0) break;
+    got += size_t(n);
+  }
+  ::close(fd);
+  head.resize(got);
   return head;
 }
 
-SceneFormat ply_variant(const std::string& head) {
-  // compressed.ply declares a "chunk" element before its vertices.
-  const size_t end = head.find("end_header");
-  const std::string header = head.substr(0, end);
-  return header.find("\nelement chunk ") != std::string::npos ? SceneFormat::CompressedPly : SceneFormat::Ply;
+// The standard reader's own rule on the parsed header (a header of any length up to
+// the reader's limit, any legal spacing); a header it cannot parse is the standard
+// reader's to explain.
+SceneFormat ply_variant(const std::string& path, const std::string& head) {
+  try {
+    return is_compressed_ply(parse_ply_header(head.data(), head.size(), path)) ? SceneFormat::CompressedPly
+                                                                               : SceneFormat::Ply;
+  } catch (const InputError&) {
+    return SceneFormat::Ply;
+  }
 }
 
 }  // namespace
@@ -73,25 +94,28 @@ SceneFormat parse_scene_format(const std::string& name, const std::string& what)
   for (SceneFormat f : {SceneFormat::Ply, SceneFormat::CompressedPly, SceneFormat::Splat, SceneFormat::Spz,
                         SceneFormat::Sog})
     if (name == scene_format_name(f)) return f;
-  throw InputError(what + ": unknown splat format '" + name + "' (expected ply, compressed-ply, splat, spz or sog)");
+  throw InputError(what + ": unknown splat format " + quote_bytes(name) + " (expected ply, compressed-ply, splat, spz or sog)");
 }
 
 SceneFormat detect_scene_format(const std::string& path) {
   if (is_directory(path)) {
-    if (is_regular_file(path + "/meta.json") || is_regular_file(path + "/lod-meta.json")) return SceneFormat::Sog;
+    // Any file of that name (a FIFO too: the reader then says what it is).
+    if (exists(path + "/meta.json") || exists(path + "/lod-meta.json")) return SceneFormat::Sog;
     throw InputError(path + ": a folder without meta.json or lod-meta.json is not a SOG scene");
   }
+  require_regular_file(path, "splat file");
   long long size = 0;
-  const std::string head = head_of(path, 1 << 16, &size);
+  const std::string head = head_of(path, kMaxPlyHeaderBytes, &size);
   const auto* b = reinterpret_cast<const unsigned char*>(head.data());
-  if (head.size() >= 4 && head.compare(0, 4, "ply\n") == 0) return ply_variant(head);
-  if (head.size() >= 5 && head.compare(0, 5, "ply\r\n") == 0) return ply_variant(head);
+  if (head.size() >= 4 && head.compare(0, 4, "ply\n") == 0) return ply_variant(path, head);
+  if (head.size() >= 5 && head.compare(0, 5, "ply\r\n") == 0) return ply_variant(path, head);
   if (head.size() >= 4 && head.compare(0, 4, "NGSP") == 0) return SceneFormat::Spz;
   if (head.size() >= 2 && b[0] == 0x1f && b[1] == 0x8b) return SceneFormat::Spz;  // v1-v3: one gzip stream
   if (head.size() >= 4 && head.compare(0, 4, "PK\x03\x04") == 0) return SceneFormat::Sog;
   if (basename_of(path) == "meta.json" || basename_of(path) == "lod-meta.json") return SceneFormat::Sog;
   // .splat has no magic: its name and a whole number of 32-byte records are all there is.
   if (ends_with(path, ".splat")) {
+    if (size == 0) throw InputError(path + ": the file is empty (a .splat file holds 32 bytes per splat)");
     if (size % 32 != 0)
       throw InputError(path + ": a .splat file holds 32 bytes per splat, but this one has " + std::to_string(size) +
                        " bytes (truncated or not a .splat file)");
@@ -99,6 +123,12 @@ SceneFormat detect_scene_format(const std::string& path) {
   }
   if (head.empty()) throw InputError(path + ": the file is empty");
   throw InputError(path + ": not a splat file this reader knows (PLY, compressed PLY, SPZ, SOG or .splat)");
+}
+
+bool looks_like_splat_file(const std::string& path) {
+  struct stat st {};
+  return ends_with(path, ".splat") && ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
+         st.st_size % 32 == 0;
 }
 
 SceneFormat scene_format_for_output(const std::string& path) {

@@ -21,12 +21,19 @@ const char* scene_format_name(SceneFormat format);
 // Parses a name from scene_format_name; throws InputError naming `what` otherwise.
 SceneFormat parse_scene_format(const std::string& name, const std::string& what);
 
-// The format of an existing file or folder, from its contents: "ply\n" then a
-// chunk element means compressed PLY, gzip or "NGSP" means SPZ, a zip or a folder
-// holding meta.json or lod-meta.json (or either file itself) means SOG, and a size that is a multiple
-// of 32 bytes with a ".splat" name means .splat (that format has no magic).
+// The format of an existing file or folder, from its contents: a PLY header with a
+// chunk element (or packed vertex properties) means compressed PLY, any other PLY
+// header the standard PLY, gzip or "NGSP" means SPZ, a zip or a folder holding
+// meta.json or lod-meta.json (or either file itself) means SOG, and a size that is a
+// multiple of 32 bytes with a ".splat" name means .splat (that format has no magic).
+// Only regular files and folders are looked at (a FIFO is refused, never opened).
 // Throws InputError naming the path when nothing matches.
 SceneFormat detect_scene_format(const std::string& path);
+
+// A regular file named *.splat whose size is a positive multiple of 32 bytes: what a
+// .splat file is, whatever its first bytes look like (read_scene falls back to it when
+// the format those bytes suggest cannot read the file).
+bool looks_like_splat_file(const std::string& path);
 
 // The format an output name asks for: ".compressed.ply", ".ply", ".splat", ".spz",
 // ".sog", "meta.json" (a SOG folder). Throws InputError naming the path otherwise.

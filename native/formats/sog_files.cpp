@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 #include "formats/zip_archive.hpp"
 
 namespace arapgs {
@@ -37,6 +38,11 @@ class FolderFiles final : public SogFiles {
   std::string where(const std::string& name) const override {
     return folder_.empty() ? name : folder_ + "/" + name;
   }
+  uint64_t stored_bytes(const std::string& name) const override {
+    struct stat st {};
+    if (!is_safe_relative_name(name) || ::stat(where(name).c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return 0;
+    return static_cast<uint64_t>(st.st_size);
+  }
   const char* form() const override { return "folder"; }
 
  private:
@@ -47,7 +53,8 @@ class ZipFiles final : public SogFiles {
  public:
   explicit ZipFiles(const std::string& path) : zip_(path) {}
   std::vector<uint8_t> read(const std::string& name, int64_t max_bytes) override { return zip_.read(name, max_bytes); }
-  std::string where(const std::string& name) const override { return zip_.path() + ": zip entry '" + name + "'"; }
+  std::string where(const std::string& name) const override { return zip_.path() + ": zip entry " + quote_bytes(name); }
+  uint64_t stored_bytes(const std::string& name) const override { return zip_.stored_bytes(name); }
   const char* form() const override { return "zip"; }
 
  private:

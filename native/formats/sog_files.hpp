@@ -16,6 +16,9 @@ class SogFiles {
   virtual ~SogFiles() = default;
   virtual std::vector<uint8_t> read(const std::string& name, int64_t max_bytes) = 0;
   virtual std::string where(const std::string& name) const = 0;  // how errors name the file
+  // Bytes the named file takes on disk (in a zip: compressed); 0 if it is missing. The
+  // memory rule weighs a scene's count against these before reading any image.
+  virtual uint64_t stored_bytes(const std::string& name) const = 0;
   virtual const char* form() const = 0;                          // "folder" or "zip"
 };
 

@@ -6,6 +6,8 @@
 #include <set>
 
 #include "core/errors.hpp"
+#include "core/json_limits.hpp"
+#include "core/quoted.hpp"
 #include "formats/zip_archive.hpp"
 
 namespace arapgs {
@@ -15,10 +17,11 @@ using nlohmann::json;
 namespace {
 
 json parse_json(const std::vector<uint8_t>& bytes, const std::string& where) {
+  check_json_nesting(reinterpret_cast<const char*>(bytes.data()), bytes.size(), where);
   try {
     return json::parse(bytes.begin(), bytes.end());
   } catch (const json::exception& e) {
-    throw InputError(where + ": not valid JSON (" + e.what() + ")");
+    throw InputError(where + ": not valid JSON (" + excerpt(e.what()) + ")");
   }
 }
 
@@ -81,7 +84,7 @@ std::vector<std::string> files(const json& object, const std::string& parent, co
     if (!v.is_string()) throw InputError(where + ": '" + name + "' must hold strings");
     const std::string file = v.get<std::string>();
     if (!is_safe_relative_name(file))
-      throw InputError(where + ": '" + name + "' names '" + file + "', an absolute name or one that climbs out with '..'");
+      throw InputError(where + ": '" + name + "' names " + quote_bytes(file) + ", an absolute name or one that climbs out with '..'");
     out.push_back(file);
   }
   return out;
@@ -94,7 +97,7 @@ void check_version(const json& top, const std::string& where) {
                      std::to_string(sog::kVersion) + " is (convert it with splat-transform)");
   const json& v = top["version"];
   if (!v.is_number_integer() || v.get<int64_t>() != sog::kVersion)
-    throw InputError(where + ": SOG version " + v.dump() + " is not supported; only version " +
+    throw InputError(where + ": SOG version " + excerpt(v.dump(), 40) + " is not supported; only version " +
                      std::to_string(sog::kVersion) + " is");
 }
 
@@ -189,7 +192,7 @@ void collect_level_files(const json& tree, const std::string& where, int levels,
           level = -1;
         }
         if (level < 0 || level >= levels)
-          throw InputError(where + ": a tree node names level '" + it.key() + "', outside 0.." + std::to_string(levels - 1));
+          throw InputError(where + ": a tree node names level " + quote_bytes(it.key()) + ", outside 0.." + std::to_string(levels - 1));
         const int64_t file = integer(member(it.value(), "file", where, "lods." + it.key()), "lods." + it.key() + ".file",
                                      where, 0, int64_t(file_count) - 1);
         out[size_t(level)].insert(int(file));
@@ -214,7 +217,7 @@ SogLodSet parse_sog_lod_meta(const std::vector<uint8_t>& bytes, const std::strin
     if (!n.is_string()) throw InputError(where + ": 'filenames' must hold strings");
     const std::string name = n.get<std::string>();
     if (!is_safe_relative_name(name))
-      throw InputError(where + ": 'filenames' names '" + name + "', an absolute name or one that climbs out with '..'");
+      throw InputError(where + ": 'filenames' names " + quote_bytes(name) + ", an absolute name or one that climbs out with '..'");
     set.filenames.push_back(name);
   }
   std::vector<std::set<int>> per_level(size_t(set.levels));

@@ -10,8 +10,11 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <map>
+#include <utility>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 #include "formats/format_io.hpp"
 #include "formats/sog_files.hpp"
 #include "formats/sog_layout.hpp"
@@ -207,8 +210,24 @@ void decode_sh(const SogMeta& meta, const RgbaImage& centroids, const RgbaImage&
 
 // ------------------------------------------------------------------ scenes
 
-GaussianScene read_one_scene(SogFiles& files, const std::string& meta_name) {
+// Bytes the scene's files take on disk: meta.json and every image it names.
+uint64_t scene_bytes_on_disk(const SogFiles& files, const std::string& meta_name, const SogMeta& meta) {
+  uint64_t bytes = files.stored_bytes(meta_name);
+  for (const std::string* name : {&meta.means_low, &meta.means_high, &meta.quats_image, &meta.scales_image,
+                                  &meta.sh0_image})
+    bytes += files.stored_bytes(*name);
+  if (meta.sh_bands > 0) bytes += files.stored_bytes(meta.sh_centroids_image) + files.stored_bytes(meta.sh_labels_image);
+  return bytes;
+}
+
+// `bytes_on_disk` (optional) receives what the scene's files take on disk.
+GaussianScene read_one_scene(SogFiles& files, const std::string& meta_name, DecodeBudget& budget,
+                             uint64_t* bytes_on_disk = nullptr) {
   const SogMeta meta = parse_sog_meta(files.read(meta_name, sog::kMaxMetaBytes), files.where(meta_name));
+  const uint64_t bytes = scene_bytes_on_disk(files, meta_name, meta);
+  // Before any image is read: a constant lossless WebP of any size takes ~30 bytes.
+  budget.admit(meta.count, meta.sh_bands, bytes);
+  if (bytes_on_disk) *bytes_on_disk = bytes;
   const SogImages im = load_images(files, meta);  // every size checked: the count is backed by the images
   GaussianScene s;
   s.allocate(meta.count, meta.sh_bands, false);
@@ -246,17 +265,35 @@ GaussianScene joined_scenes(const std::vector<GaussianScene>& parts, const std::
   return out;
 }
 
+bool is_sog_zip_name(const std::string& path) { return path.size() > 4 && path.compare(path.size() - 4, 4, ".sog") == 0; }
+
 // A scene named by a path relative to a LOD set's folder: a meta.json folder or a .sog zip.
-GaussianScene read_named_scene(const std::string& path) {
-  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".sog") == 0) {
+GaussianScene read_named_scene(const std::string& path, DecodeBudget& budget, uint64_t* bytes_on_disk) {
+  if (is_sog_zip_name(path)) {
     auto files = open_sog_zip(path);
-    return read_one_scene(*files, sog::kMetaName);
+    return read_one_scene(*files, sog::kMetaName, budget, bytes_on_disk);
   }
   auto files = open_sog_folder(dirname_of(path));
-  return read_one_scene(*files, basename_of(path));
+  return read_one_scene(*files, basename_of(path), budget, bytes_on_disk);
 }
 
-GaussianScene read_lod_level(const std::string& lod_meta_path, int lod_level, SceneReadInfo& info) {
+// A level must not read one file twice (under one name or two): that is no LOD set a
+// writer makes, and would let a small file declare any number of Gaussians.
+void refuse_repeated_files(const std::string& lod_meta_path, const SogLodSet& set, const std::vector<int>& indices) {
+  std::map<std::pair<dev_t, ino_t>, std::string> seen;
+  for (int f : indices) {
+    const std::string& name = set.filenames[size_t(f)];
+    struct stat st {};
+    if (::stat(joined(dirname_of(lod_meta_path), name).c_str(), &st) != 0) continue;  // the read says it is missing
+    const auto [it, added] = seen.emplace(std::make_pair(st.st_dev, st.st_ino), name);
+    if (!added)
+      throw InputError(lod_meta_path + ": one level names the same scene file twice (" + quote_bytes(it->second) +
+                       " and " + quote_bytes(name) + ")");
+  }
+}
+
+GaussianScene read_lod_level(const std::string& lod_meta_path, int lod_level, SceneReadInfo& info,
+                             DecodeBudget& budget) {
   auto folder = open_sog_folder(dirname_of(lod_meta_path));
   const SogLodSet set = parse_sog_lod_meta(folder->read(basename_of(lod_meta_path), sog::kMaxLodMetaBytes),
                                            lod_meta_path);
@@ -267,8 +304,17 @@ GaussianScene read_lod_level(const std::string& lod_meta_path, int lod_level, Sc
   const auto& file_indices = set.level_files[size_t(level)];
   if (file_indices.empty())
     throw InputError(lod_meta_path + ": level " + std::to_string(level) + " names no scene in 'tree'");
+  refuse_repeated_files(lod_meta_path, set, file_indices);
   std::vector<GaussianScene> parts;
-  for (int f : file_indices) parts.push_back(read_named_scene(joined(dirname_of(lod_meta_path), set.filenames[size_t(f)])));
+  uint64_t total_bytes = 0;
+  int64_t total_count = 0;
+  for (int f : file_indices) {
+    uint64_t bytes = 0;
+    parts.push_back(read_named_scene(joined(dirname_of(lod_meta_path), set.filenames[size_t(f)]), budget, &bytes));
+    total_bytes += bytes;
+    total_count += parts.back().count;
+    budget.admit(total_count, parts.back().sh_degree, total_bytes);  // max_gaussians counts the whole level
+  }
   GaussianScene scene = joined_scenes(parts, lod_meta_path);
   const int64_t expected = set.level_counts[size_t(level)];
   if (expected >= 0 && expected != scene.count)
@@ -287,7 +333,7 @@ void refuse_level_of_single_scene(const std::string& path, int lod_level) {
 
 }  // namespace
 
-GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info) {
+GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info, DecodeBudget& budget) {
   info.format = SceneFormat::Sog;
   info.lod_levels = 0;
   std::string lod_meta, folder, meta_name = sog::kMetaName;
@@ -303,16 +349,16 @@ GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& in
   } else if (basename_of(path) == sog::kMetaName) {
     folder = dirname_of(path);
   }
-  if (!lod_meta.empty()) return read_lod_level(lod_meta, lod_level, info);
+  if (!lod_meta.empty()) return read_lod_level(lod_meta, lod_level, info, budget);
   refuse_level_of_single_scene(path, lod_level);
   if (!folder.empty() || basename_of(path) == sog::kMetaName) {
     auto files = open_sog_folder(folder);
     info.detail = "sog v2 (folder)";
-    return read_one_scene(*files, meta_name);
+    return read_one_scene(*files, meta_name, budget);
   }
   auto files = open_sog_zip(path);
   info.detail = "sog v2 (zip)";
-  return read_one_scene(*files, meta_name);
+  return read_one_scene(*files, meta_name, budget);
 }
 
 }  // namespace arapgs

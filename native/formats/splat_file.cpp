@@ -81,12 +81,14 @@ void decode_splat(const uint8_t* rec, size_t i, GaussianScene& s) {
 
 }  // namespace
 
-GaussianScene read_splat(const std::string& path, SceneReadInfo& info) {
+GaussianScene read_splat(const std::string& path, SceneReadInfo& info, DecodeBudget& budget) {
   MappedFile file(path);
+  if (file.size() == 0) throw InputError(path + ": the file is empty (a .splat file holds 32 bytes per splat)");
   if (file.size() % kRecordBytes != 0)
     throw InputError(path + ": a .splat file holds 32 bytes per splat, but this one has " +
                      std::to_string(file.size()) + " bytes (truncated or not a .splat file)");
   const int64_t n = static_cast<int64_t>(file.size() / kRecordBytes);
+  budget.admit(n, 0, file.size());
   GaussianScene scene;
   scene.allocate(n, 0, false);
   const auto* data = reinterpret_cast<const uint8_t*>(file.data());
@@ -98,6 +100,11 @@ GaussianScene read_splat(const std::string& path, SceneReadInfo& info) {
 
 void write_splat(const GaussianScene& scene, const std::string& path) {
   const int64_t n = scene.count;
+  // .splat has no header: a file of no splats is an empty file, which readers refuse (it
+  // cannot be told from a failed download), so it is not written.
+  if (n == 0)
+    throw InputError(path + ": a .splat file of 0 splats would be an empty file, which no reader takes; "
+                     "nothing written (choose another format for an empty scene)");
   std::vector<uint8_t> records(static_cast<size_t>(n) * kRecordBytes);
 #pragma omp parallel for schedule(static)
   for (int64_t i = 0; i < n; ++i) encode_splat(scene, size_t(i), records.data() + size_t(i) * kRecordBytes);

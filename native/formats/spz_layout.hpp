@@ -75,12 +75,6 @@ constexpr float kSqrt1_2 = 0.707106781186547524401f;
 constexpr int kSh1Bits = 5;
 constexpr int kShRestBits = 4;
 
-// Deflate inflates at most ~1032:1; a legacy file's inflated size above this many
-// times its compressed size cannot be honest.
-constexpr uint64_t kMaxGzipRatio = 1032;
-// The reference's sanity bound for v4: count * 9 <= file size * 1024.
-constexpr uint64_t kMaxZstdRatio = 1024;
-constexpr uint64_t kMinBytesPerPoint = 9;
 // Room after the SH of a legacy stream for extension records; a stream inflating
 // past that is a bomb (or a count or SH degree that does not match the data).
 constexpr size_t kLegacySlack = 1 << 20;

@@ -1,10 +1,9 @@
-// Reading SPZ v1-v4 (spz_layout.hpp has the layout and the encodings). Every size
-// the file states is checked against the file's own size before anything is
-// allocated: a legacy stream may inflate to at most kMaxGzipRatio times the file
-// (and gunzip gets the exact bound the header's count and SH degree allow), a v4
-// file's streams must hold exactly what its header describes, and its count is
-// bounded as in the reference (count * 9 <= 1024 * file size). So no header can make
-// the reader allocate more than a fixed multiple of the file's size.
+// Reading SPZ v1-v4 (spz_layout.hpp has the layout and the encodings). The header's
+// count is admitted to the memory rule (io/decode_budget.hpp: the decoded scene at
+// most 64 times the file's size) before any stream is inflated; then a legacy stream
+// gets the exact bound the count and SH degree allow, and a v4 file's streams must
+// hold exactly what its header describes. So no header can make the reader allocate
+// more than a fixed multiple of the file's size.
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -68,7 +67,8 @@ void read_extensions(const std::string& path, const uint8_t* data, size_t size, 
   }
 }
 
-Packed locate_legacy(const std::string& path, const uint8_t* data, size_t size, std::vector<uint8_t>& inflated) {
+Packed locate_legacy(const std::string& path, const uint8_t* data, size_t size, std::vector<uint8_t>& inflated,
+                     DecodeBudget& budget) {
   const std::vector<uint8_t> head = gunzip_prefix(data, size, kLegacyHeaderBytes, path);
   if (head.size() < kLegacyHeaderBytes)
     fail(path, "truncated: the gzip stream ends inside the 16-byte SPZ header (" + std::to_string(head.size()) +
@@ -88,10 +88,7 @@ Packed locate_legacy(const std::string& path, const uint8_t* data, size_t size, 
 
   const AttributeSizes per = attribute_sizes(static_cast<int>(version), degree);
   const uint64_t need = kLegacyHeaderBytes + static_cast<uint64_t>(count) * per.total();
-  if (need > kMaxGzipRatio * size + 4096)
-    fail(path, "the header's count " + std::to_string(count) + " at SH degree " + std::to_string(degree) + " needs " +
-                   std::to_string(need) + " bytes, more than a " + std::to_string(size) +
-                   "-byte gzip stream can hold (count larger than the data)");
+  budget.admit(count, degree < 3 ? degree : 3, size);
   const bool extensions = (flags & kFlagExtensions) != 0;
   // The bound the header allows, plus room for extension records (and to tell a wrong SH
   // degree, a few bytes too many, from a bomb).
@@ -122,7 +119,8 @@ Packed locate_legacy(const std::string& path, const uint8_t* data, size_t size, 
   return p;
 }
 
-Packed locate_v4(const std::string& path, const uint8_t* data, size_t size, std::vector<uint8_t> (&streams)[6]) {
+Packed locate_v4(const std::string& path, const uint8_t* data, size_t size, std::vector<uint8_t> (&streams)[6],
+                 DecodeBudget& budget) {
   ByteReader h(data, size, path);
   h.read<uint32_t>("magic");
   const uint32_t version = h.read<uint32_t>("version");
@@ -137,9 +135,7 @@ Packed locate_v4(const std::string& path, const uint8_t* data, size_t size, std:
   const uint32_t toc_offset = h.read<uint32_t>("table-of-contents offset");
   h.take(12, "reserved header bytes");
   check_header_fields(path, 4, degree, fractional_bits);
-  if (static_cast<uint64_t>(count) * kMinBytesPerPoint > static_cast<uint64_t>(size) * kMaxZstdRatio)
-    fail(path, "the header's count " + std::to_string(count) + " is more than a " + std::to_string(size) +
-                   "-byte SPZ v4 file can hold (count larger than the data)");
+  budget.admit(count, degree < 3 ? degree : 3, size);
 
   const AttributeSizes per = attribute_sizes(4, degree);
   const size_t sizes[6] = {per.position, per.alpha, per.color, per.scale, per.rotation, per.sh};
@@ -293,7 +289,7 @@ GaussianScene decode(const Packed& p) {
 
 }  // namespace
 
-GaussianScene read_spz(const std::string& path, SceneReadInfo& info) {
+GaussianScene read_spz(const std::string& path, SceneReadInfo& info, DecodeBudget& budget) {
   const MappedFile file(path);
   const auto* data = reinterpret_cast<const uint8_t*>(file.data());
   const size_t size = file.size();
@@ -305,9 +301,9 @@ GaussianScene read_spz(const std::string& path, SceneReadInfo& info) {
   if (magic == kMagic) {
     if (size < kHeaderBytes)
       fail(path, "truncated: the SPZ v4 header needs 32 bytes, the file has " + std::to_string(size));
-    packed = locate_v4(path, data, size, streams);
+    packed = locate_v4(path, data, size, streams, budget);
   } else if (is_gzip(data, size)) {
-    packed = locate_legacy(path, data, size, inflated);
+    packed = locate_legacy(path, data, size, inflated, budget);
   } else {
     fail(path, "not an SPZ file (it starts with neither \"NGSP\" nor a gzip header)");
   }

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -29,6 +30,7 @@ constexpr uint64_t kMaxEntries = 4096;  // a SOG bundle has 8; more is not a SOG
 struct EntryInfo {
   unz64_file_pos position{};
   uint64_t uncompressed_size = 0;
+  uint64_t compressed_size = 0;
 };
 }  // namespace
 
@@ -60,13 +62,14 @@ ZipReader::ZipReader(const std::string& path) : path_(path), impl_(std::make_uni
       throw InputError(path + ": zip archive with a corrupt or overlong entry name");
     const std::string entry(name, info.size_filename);
     if (!is_safe_relative_name(entry))
-      throw InputError(path + ": zip entry '" + entry + "' is an absolute name or climbs out with '..'");
+      throw InputError(path + ": zip entry " + quote_bytes(entry) + " is an absolute name or climbs out with '..'");
     EntryInfo e;
     e.uncompressed_size = info.uncompressed_size;
+    e.compressed_size = info.compressed_size;
     if (unzGetFilePos64(impl_->file, &e.position) != UNZ_OK)
       throw InputError(path + ": zip archive with a corrupt central directory");
     if (!impl_->entries.emplace(entry, e).second)
-      throw InputError(path + ": zip archive holds entry '" + entry + "' twice");
+      throw InputError(path + ": zip archive holds entry " + quote_bytes(entry) + " twice");
   }
 }
 
@@ -74,8 +77,13 @@ ZipReader::~ZipReader() = default;
 
 bool ZipReader::contains(const std::string& name) const { return impl_->entries.count(name) != 0; }
 
+uint64_t ZipReader::stored_bytes(const std::string& name) const {
+  auto it = impl_->entries.find(name);
+  return it == impl_->entries.end() ? 0 : it->second.compressed_size;
+}
+
 std::vector<uint8_t> ZipReader::read(const std::string& name, int64_t max_bytes) {
-  const std::string what = path_ + ": zip entry '" + name + "'";
+  const std::string what = path_ + ": zip entry " + quote_bytes(name);
   auto it = impl_->entries.find(name);
   if (it == impl_->entries.end()) throw InputError(what + " is missing");
   const uint64_t declared = it->second.uncompressed_size;

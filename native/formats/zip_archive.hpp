@@ -22,6 +22,9 @@ class ZipReader {
 
   bool contains(const std::string& name) const;
 
+  // Bytes the entry takes in the archive (compressed); 0 if there is no such entry.
+  uint64_t stored_bytes(const std::string& name) const;
+
   // The entry's bytes; throws InputError naming the archive and the entry if it
   // is missing, declares more than `max_bytes`, or is corrupt (CRC, short data).
   std::vector<uint8_t> read(const std::string& name, int64_t max_bytes);

@@ -10,15 +10,22 @@
 #include <cstring>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 namespace arapgs {
 
 MappedFile::MappedFile(const std::string& path) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  // O_NONBLOCK: a FIFO without a writer opens at once (and is refused below) instead
+  // of blocking forever; it changes nothing for a regular file.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) {
+    if (errno == ENOENT) throw InputError(path + ": file not found");
+    throw InputError(path + ": cannot open (" + std::strerror(errno) + ")");
+  }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
+    require_regular_file(path);  // says what it is instead (a folder, a FIFO, ...)
     throw InputError(path + ": not a regular file");
   }
   size_ = static_cast<size_t>(st.st_size);

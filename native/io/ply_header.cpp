@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -32,6 +33,11 @@ const PlyElementDecl* PlyHeader::find_element(const std::string& name) const {
   return nullptr;
 }
 
+bool is_compressed_ply(const PlyHeader& header) {
+  const PlyElementDecl* v = header.find_element("vertex");
+  return header.find_element("chunk") || (v && v->find("packed_position") >= 0);
+}
+
 namespace {
 
 std::vector<std::string> split_words(const std::string& line) {
@@ -48,7 +54,7 @@ std::vector<std::string> split_words(const std::string& line) {
 
 ScalarType parse_type(const std::string& word, const std::string& path, size_t line_no) {
   auto t = scalar_from_ply_name(word);
-  if (!t) fail(path, line_no, "unknown property type '" + word + "'");
+  if (!t) fail(path, line_no, "unknown property type " + quote_bytes(word));
   return *t;
 }
 
@@ -56,7 +62,7 @@ int64_t parse_count(const std::string& word, const std::string& path, size_t lin
   int64_t v = 0;
   auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), v);
   if (ec != std::errc() || ptr != word.data() + word.size() || v < 0)
-    fail(path, line_no, "element count '" + word + "' is not a non-negative integer");
+    fail(path, line_no, "element count " + quote_bytes(word) + " is not a non-negative integer");
   return v;
 }
 
@@ -99,14 +105,14 @@ PlyHeader parse_ply_header(const char* data, size_t size, const std::string& pat
     if (w[0] == "comment" || w[0] == "obj_info") {
       h.header_lines.push_back(line);
     } else if (w[0] == "format") {
-      if (w.size() != 3) fail(path, line_no, "malformed format line '" + line + "'");
+      if (w.size() != 3) fail(path, line_no, "malformed format line " + quote_bytes(line));
       if (w[1] == "ascii") h.format = PlyFormat::Ascii;
       else if (w[1] == "binary_little_endian") h.format = PlyFormat::BinaryLittleEndian;
       else if (w[1] == "binary_big_endian") h.format = PlyFormat::BinaryBigEndian;
-      else fail(path, line_no, "unknown format '" + w[1] + "'");
+      else fail(path, line_no, "unknown format " + quote_bytes(w[1]));
       have_format = true;
     } else if (w[0] == "element") {
-      if (w.size() != 3) fail(path, line_no, "malformed element line '" + line + "'");
+      if (w.size() != 3) fail(path, line_no, "malformed element line " + quote_bytes(line));
       PlyElementDecl e;
       e.name = w[1];
       e.count = parse_count(w[2], path, line_no);
@@ -123,16 +129,16 @@ PlyHeader parse_ply_header(const char* data, size_t size, const std::string& pat
         p.type = parse_type(w[1], path, line_no);
         p.name = w[2];
       } else {
-        fail(path, line_no, "malformed property line '" + line + "'");
+        fail(path, line_no, "malformed property line " + quote_bytes(line));
       }
       auto& props = h.elements.back().properties;
       for (const auto& q : props)
-        if (q.name == p.name) fail(path, line_no, "property '" + p.name + "' is declared twice");
+        if (q.name == p.name) fail(path, line_no, "property " + quote_bytes(p.name) + " is declared twice");
       props.push_back(std::move(p));
     } else if (w[0] == "end_header") {
       break;
     } else {
-      fail(path, line_no, "unknown header keyword '" + w[0] + "'");
+      fail(path, line_no, "unknown header keyword " + quote_bytes(w[0]));
     }
   }
   if (!have_format) throw InputError(path + ": PLY header has no 'format' line");

@@ -40,6 +40,10 @@ struct PlyHeader {
 // Largest header accepted; a file with no end_header before this is rejected.
 constexpr size_t kMaxPlyHeaderBytes = 1 << 20;
 
+// A PlayCanvas / SuperSplat compressed PLY: a `chunk` element, or packed vertex
+// properties. The one rule both format detection and the standard reader use.
+bool is_compressed_ply(const PlyHeader& header);
+
 // Parses the header at the start of `data` (the whole file, `size` bytes).
 // Throws InputError naming `path` on any malformation.
 PlyHeader parse_ply_header(const char* data, size_t size, const std::string& path);

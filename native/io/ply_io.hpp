@@ -17,6 +17,7 @@ namespace arapgs {
 
 struct PlyReadOptions {
   bool drop_nonfinite = false;  // drop Gaussians with NaN/Inf instead of failing
+  int64_t max_gaussians = -1;   // >= 0: refuse a file of more Gaussians (io/decode_budget.hpp)
 };
 
 struct PlyReadInfo {

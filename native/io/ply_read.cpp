@@ -6,6 +6,8 @@
 #include <set>
 
 #include "core/errors.hpp"
+#include "core/quoted.hpp"
+#include "io/decode_budget.hpp"
 #include "io/mapped_file.hpp"
 #include "io/ply_header.hpp"
 #include "io/ply_io.hpp"
@@ -28,13 +30,13 @@ struct ColumnBinding {
 
 void reject_unsupported_variants(const PlyHeader& h, const std::string& path) {
   const PlyElementDecl* v = h.find_element("vertex");
-  if (h.find_element("chunk") || (v && v->find("packed_position") >= 0))
+  if (is_compressed_ply(h))
     throw InputError(path + ": a compressed PLY (SuperSplat/PlayCanvas 'compressed.ply'): read it with "
                      "arap_gs.load_splats, which reads every splat format (load_ply reads the standard 3DGS PLY)");
   if (!v) throw InputError(path + ": PLY file has no 'vertex' element");
   for (const auto& e : h.elements)
     if (e.name != "vertex" && e.count > 0)
-      throw InputError(path + ": PLY element '" + e.name + "' (" + std::to_string(e.count) +
+      throw InputError(path + ": PLY element " + quote_bytes(e.name) + " (" + std::to_string(e.count) +
                        " items) is not part of a Gaussian splat file");
   if (v->has_list())
     throw InputError(path + ": vertex element has list properties, which a Gaussian splat file cannot have");
@@ -53,7 +55,7 @@ VertexSchema classify_properties(const PlyElementDecl& v, const std::string& pat
     auto slot = standard_slot(p.name);
     if (!slot) continue;
     if (!scalar_is_float(p.type))
-      throw InputError(path + ": property '" + p.name + "' has type " + scalar_ply_name(p.type) +
+      throw InputError(path + ": property " + quote_bytes(p.name) + " has type " + scalar_ply_name(p.type) +
                        "; 3DGS properties must be float or double");
     present.insert(p.name);
     if (slot->attribute == Attribute::FRest) rest_indices.push_back(slot->component);
@@ -214,15 +216,15 @@ class AsciiCursor {
     while (p_ < e_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\n' || *p_ == '\r')) ++p_;
     if (p_ == e_)
       throw InputError(path_ + ": file is truncated: ASCII data ends at vertex " + std::to_string(row) +
-                       ", property '" + prop + "'");
+                       ", property " + quote_bytes(prop));
     const char* start = p_;
     while (p_ < e_ && !(*p_ == ' ' || *p_ == '\t' || *p_ == '\n' || *p_ == '\r')) ++p_;
     T v{};
     auto [ptr, ec] = std::from_chars(start, p_, v);
     if (ec != std::errc() || ptr != p_) {
       if (std::is_floating_point<T>::value && parse_special(start, p_, v)) return v;
-      throw InputError(path_ + ": vertex " + std::to_string(row) + ", property '" + prop + "': '" +
-                       std::string(start, std::min<size_t>(p_ - start, 40)) + "' is not a valid number");
+      throw InputError(path_ + ": vertex " + std::to_string(row) + ", property " + quote_bytes(prop) + ": " +
+                       quote_bytes(std::string_view(start, size_t(p_ - start)), 40) + " is not a valid number");
     }
     return v;
   }
@@ -293,9 +295,8 @@ const char* format_name(PlyFormat f) {
   return "?";
 }
 
-}  // namespace
-
-GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, PlyReadInfo* info_out) {
+GaussianScene read_ply_within(const std::string& path, const PlyReadOptions& options, PlyReadInfo* info_out,
+                              DecodeBudget& budget) {
   MappedFile file(path);
   const PlyHeader h = parse_ply_header(file.data(), file.size(), path);
   reject_unsupported_variants(h, path);
@@ -306,6 +307,7 @@ GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, P
   if (h.format == PlyFormat::Ascii) check_ascii_size(v, available, path);
   else check_binary_size(v, available, path);
 
+  budget.admit(v.count, schema.sh_degree, file.size());
   GaussianScene scene;
   scene.allocate(v.count, schema.sh_degree, schema.has_normals);
   const auto cols = bind_columns(v, scene);
@@ -323,6 +325,17 @@ GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, P
   if (suspicious) info.dropped_nonfinite = handle_nonfinite_rows(scene, options.drop_nonfinite, path);
   if (info_out) *info_out = info;
   return scene;
+}
+
+}  // namespace
+
+GaussianScene read_ply(const std::string& path, const PlyReadOptions& options, PlyReadInfo* info_out) {
+  DecodeBudget budget(path, "PLY", 0, options.max_gaussians);
+  try {
+    return read_ply_within(path, options, info_out, budget);
+  } catch (const std::bad_alloc&) {
+    budget.out_of_memory();
+  }
 }
 
 }  // namespace arapgs

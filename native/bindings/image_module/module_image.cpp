@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "bindings/error_translation.hpp"
 #include "bindings/image_arrays.hpp"
 #include "image/image_io.hpp"
 
@@ -26,7 +27,8 @@ py::dict info_dict(const arapgs::ImageFileInfo& i) {
 PYBIND11_MODULE(_image, m) {
   using namespace arapgs;
   m.doc() = "ARAP-GS image I/O (see arap_gs.images for the documented Python API)";
-  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
+  auto& output_error = py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
+  py_bind::register_error_translation(nullptr, nullptr, output_error.ptr());
   m.def(
       "read_image",
       [](const std::string& path, bool keep_alpha) {

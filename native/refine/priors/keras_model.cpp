@@ -11,6 +11,9 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/json_limits.hpp"
+#include "core/regular_file.hpp"
+#include "core/quoted.hpp"
 
 namespace arapgs {
 
@@ -24,6 +27,7 @@ std::string folder_of(const std::string& path) {
 }
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
+  require_regular_file(path, what.c_str());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be opened");
   std::ostringstream s;
@@ -32,7 +36,7 @@ std::string read_whole_file(const std::string& path, const std::string& what) {
 }
 
 [[noreturn]] void fail(const std::string& path, const std::string& layer, const std::string& why) {
-  throw InputError(path + ": layer '" + layer + "': " + why);
+  throw InputError(path + ": layer " + quote_bytes(layer) + ": " + why);
 }
 
 // An integer of the file, checked before conversion: nlohmann's get<int>() of a
@@ -40,11 +44,11 @@ std::string read_whole_file(const std::string& path, const std::string& what) {
 // `where` names the file and the layer or weight.
 int int_value(const json& v, const std::string& where, const std::string& key) {
   if (!v.is_number_integer() || v.get<int64_t>() < INT32_MIN || v.get<int64_t>() > INT32_MAX)
-    throw InputError(where + ": " + key + " must be an integer, got " + v.dump());
+    throw InputError(where + ": " + key + " must be an integer, got " + excerpt(v.dump(), kMaxQuotedBytes));
   return static_cast<int>(v.get<int64_t>());
 }
 
-std::string layer_where(const std::string& path, const std::string& layer) { return path + ": layer '" + layer + "'"; }
+std::string layer_where(const std::string& path, const std::string& layer) { return path + ": layer " + quote_bytes(layer); }
 
 int int_config(const json& config, const char* key, int fallback, const std::string& path, const std::string& layer) {
   return config.contains(key) ? int_value(config.at(key), layer_where(path, layer), key) : fallback;
@@ -70,7 +74,7 @@ void parse_conv2d(const json& c, KerasLayer& l, const std::string& path) {
   if (c.value("data_format", std::string("channels_last")) != "channels_last")
     fail(path, l.name, "only data_format 'channels_last' is supported");
   const std::string padding = c.at("padding").get<std::string>();
-  if (padding != "same" && padding != "valid") fail(path, l.name, "unsupported padding '" + padding + "'");
+  if (padding != "same" && padding != "valid") fail(path, l.name, "unsupported padding " + quote_bytes(padding));
   l.same_padding = padding == "same";
   if (l.same_padding && (l.kernel_h % 2 == 0 || l.kernel_w % 2 == 0))
     fail(path, l.name, "'same' padding with an even kernel size is not supported");
@@ -102,15 +106,15 @@ void parse_config(const json& c, KerasLayer& l, const std::string& path) {
     const std::string digits = k.substr(12, k.size() - 13);
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), l.factor);
     if (ec != std::errc() || end != digits.data() + digits.size() || l.factor < 1 || l.factor > 16)
-      fail(path, l.name, "unsupported layer class '" + k + "' (PixelShuffle<k>x with k from 1 to 16)");
+      fail(path, l.name, "unsupported layer class " + quote_bytes(k) + " (PixelShuffle<k>x with k from 1 to 16)");
     if (int_config(c, "scale", l.factor, path, l.name) != l.factor)
       fail(path, l.name, "config scale disagrees with the class name " + k);
     l.class_name = "PixelShuffle";
   } else {
-    fail(path, l.name, "unsupported layer class '" + k + "'");
+    fail(path, l.name, "unsupported layer class " + quote_bytes(k));
   }
   if (l.activation != "relu" && l.activation != "linear")
-    fail(path, l.name, "unsupported activation '" + l.activation + "'");
+    fail(path, l.name, "unsupported activation " + quote_bytes(l.activation));
 }
 
 // inbound_nodes: [[[name, node_index, tensor_index, kwargs], ...]] for a layer called once.
@@ -141,7 +145,7 @@ const json& model_config(const json& root, const std::string& path) {
   const json& mc = topo.contains("model_config") ? topo.at("model_config") : topo;
   const std::string cls = mc.value("class_name", std::string());
   if (cls != "Functional" && cls != "Model")
-    throw InputError(path + ": model class '" + cls + "' is not supported (expected a functional model)");
+    throw InputError(path + ": model class " + quote_bytes(cls) + " is not supported (expected a functional model)");
   return mc.at("config");
 }
 
@@ -155,7 +159,7 @@ void parse_topology(const json& config, KerasModel& m) {
     l.inputs = parse_inbound(jl.at("inbound_nodes"), m.path, l.name);
     check_arity(l, m.path);
     for (const auto& in : l.inputs)
-      if (!defined.count(in)) fail(m.path, l.name, "input '" + in + "' is not defined before it");
+      if (!defined.count(in)) fail(m.path, l.name, "input " + quote_bytes(in) + " is not defined before it");
     if (!defined.insert(l.name).second) fail(m.path, l.name, "duplicate layer name");
     m.layers.push_back(std::move(l));
   }
@@ -165,9 +169,9 @@ void parse_topology(const json& config, KerasModel& m) {
     throw InputError(m.path + ": only models with one input and one output are supported");
   m.input = ins[0].at(0).get<std::string>();
   m.output = outs[0].at(0).get<std::string>();
-  if (!defined.count(m.output)) throw InputError(m.path + ": output layer '" + m.output + "' does not exist");
+  if (!defined.count(m.output)) throw InputError(m.path + ": output layer " + quote_bytes(m.output) + " does not exist");
   if (m.layers.empty() || m.layers.front().name != m.input || m.layers.front().class_name != "InputLayer")
-    throw InputError(m.path + ": the first layer must be the input layer '" + m.input + "'");
+    throw InputError(m.path + ": the first layer must be the input layer " + quote_bytes(m.input));
 }
 
 void read_weights(const json& manifest, KerasModel& m) {
@@ -180,12 +184,12 @@ void read_weights(const json& manifest, KerasModel& m) {
     for (const json& w : group.at("weights")) {
       const std::string name = w.at("name").get<std::string>();
       if (w.contains("quantization") || w.value("dtype", std::string("float32")) != "float32")
-        throw InputError(m.path + ": weight '" + name + "' is not plain float32 (quantised models are not supported)");
+        throw InputError(m.path + ": weight " + quote_bytes(name) + " is not plain float32 (quantised models are not supported)");
       KerasWeight kw;
       size_t count = 1;
       for (const json& d : w.at("shape")) {
-        kw.shape.push_back(int_value(d, m.path + ": weight '" + name + "'", "shape"));
-        if (kw.shape.back() < 0) throw InputError(m.path + ": weight '" + name + "': shape has a negative dimension");
+        kw.shape.push_back(int_value(d, m.path + ": weight " + quote_bytes(name), "shape"));
+        if (kw.shape.back() < 0) throw InputError(m.path + ": weight " + quote_bytes(name) + ": shape has a negative dimension");
         // Bounded by the shards at every step, so the product cannot overflow.
         count = kw.shape.back() == 0 ? 0 : std::min(count, bytes.size() / 4 + 1) * size_t(kw.shape.back());
       }
@@ -220,7 +224,7 @@ void check_conv_weights(const KerasModel& m) {
 
 const KerasWeight& KerasModel::weight(const std::string& name) const {
   auto it = weights.find(name);
-  if (it == weights.end()) throw InputError(path + ": weight '" + name + "' is missing from the manifest");
+  if (it == weights.end()) throw InputError(path + ": weight " + quote_bytes(name) + " is missing from the manifest");
   return it->second;
 }
 
@@ -228,12 +232,13 @@ KerasModel read_keras_model(const std::string& model_json_path) {
   KerasModel m;
   m.path = model_json_path;
   const std::string text = read_whole_file(model_json_path, "model file");
+  check_json_nesting(text.data(), text.size(), m.path);
   try {
     const json root = json::parse(text);
     parse_topology(model_config(root, m.path), m);
     read_weights(root.at("weightsManifest"), m);
   } catch (const json::exception& e) {
-    throw InputError(m.path + ": malformed model.json (" + e.what() + ")");
+    throw InputError(m.path + ": malformed model.json (" + excerpt(e.what()) + ")");
   }
   check_conv_weights(m);
   return m;

@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "core/errors.hpp"
+#include "core/regular_file.hpp"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .bin reader assumes a little-endian host, as ncnn's files are");
 
@@ -38,6 +39,7 @@ constexpr uint32_t kTagInt8 = 0x000D4B38;
 constexpr uint32_t kTagFloat32Scaled = 0x0002C056;  // ncnn reads it as plain float32
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
+  require_regular_file(path, what.c_str());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be opened");
   std::ostringstream s;
