@@ -134,3 +134,67 @@ def morton_order(points):
     """Indices of points (N, 3) in splat-transform's compressed-PLY writer order."""
     points = np.asarray(points, np.float32)
     return _sort_span(points, np.arange(len(points))) if len(points) else np.arange(0)
+
+
+class _BitWriter:
+    """Bits packed least significant first, as the WebP lossless (VP8L) bitstream packs them."""
+
+    def __init__(self):
+        self.value, self.count = 0, 0
+
+    def put(self, value, bits):
+        self.value |= (value & ((1 << bits) - 1)) << self.count
+        self.count += bits
+
+    def bytes(self):
+        return self.value.to_bytes((self.count + 7) // 8, "little")
+
+
+def constant_webp(width, height, rgba):
+    """A lossless WebP of ``width`` x ``height`` texels all ``rgba`` (4 ints), of about 30 bytes whatever
+    the size: every prefix code holds one symbol, so each texel takes no bits (VP8L: one "simple" code of
+    one symbol per channel, no transform, no colour cache, no meta codes). The decompression bomb of the
+    WebP format, written from the VP8L specification (RFC 9649)."""
+    r, g, b, a = rgba
+    bits = _BitWriter()
+    bits.put(0x2F, 8)  # signature
+    bits.put(width - 1, 14)
+    bits.put(height - 1, 14)
+    bits.put(1, 1)  # alpha is used
+    bits.put(0, 3)  # version
+    bits.put(0, 1)  # no transform
+    bits.put(0, 1)  # no colour cache
+    bits.put(0, 1)  # no meta prefix codes
+    for symbol in (g, r, b, a, 0):  # green (+ lengths), red, blue, alpha, distance
+        bits.put(1, 1)  # simple code
+        bits.put(0, 1)  # one symbol
+        bits.put(1, 1)  # of 8 bits
+        bits.put(symbol, 8)
+    payload = bits.bytes()
+    if len(payload) % 2:
+        payload += b"\0"
+    chunk = b"VP8L" + len(bits.bytes()).to_bytes(4, "little") + payload
+    return b"RIFF" + (4 + len(chunk)).to_bytes(4, "little") + b"WEBP" + chunk
+
+
+def sog_meta(count, files=None, sh_bands=0, palette=0):
+    """A SOG v2 meta.json dict for ``count`` Gaussians naming the standard image files."""
+    codebook = [i / 64.0 - 2.0 for i in range(256)]
+    meta = {"version": 2, "count": count,
+            "means": {"mins": [-1, -1, -1], "maxs": [1, 1, 1], "files": ["means_l.webp", "means_u.webp"]},
+            "scales": {"codebook": codebook, "files": ["scales.webp"]},
+            "quats": {"files": ["quats.webp"]},
+            "sh0": {"codebook": codebook, "files": ["sh0.webp"]}}
+    if sh_bands:
+        meta["shN"] = {"count": palette, "bands": sh_bands, "codebook": codebook,
+                       "files": ["shN_centroids.webp", "shN_labels.webp"]}
+    return meta
+
+
+def constant_sog_images(width, height):
+    """{name: bytes} of the five images of a SOG scene, each constant (quats tagged 252: w largest)."""
+    return {"means_l.webp": constant_webp(width, height, (0, 0, 0, 255)),
+            "means_u.webp": constant_webp(width, height, (128, 128, 128, 255)),
+            "scales.webp": constant_webp(width, height, (100, 100, 100, 255)),
+            "quats.webp": constant_webp(width, height, (128, 128, 128, 252)),
+            "sh0.webp": constant_webp(width, height, (128, 128, 128, 200))}

@@ -291,7 +291,7 @@ def test_recipe_files_and_defaults(tmp_path):
     path.write_text("{not json")
     with pytest.raises(ValueError, match="r.json: not valid JSON"):
         arap_gs.load_recipe(path)
-    with pytest.raises(ValueError, match="cannot read recipe"):
+    with pytest.raises(ValueError, match="missing.json: recipe not found"):
         arap_gs.load_recipe(tmp_path / "missing.json")
     with pytest.raises(ValueError, match="recipe: cannot be written as JSON"):
         arap_gs.validate_recipe({"nodes": float("nan")})

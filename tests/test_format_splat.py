@@ -131,13 +131,17 @@ def test_size_not_a_multiple_of_32_is_refused(tmp_path):
         arap_gs.load_splats(bad)
 
 
-def test_empty_file_is_an_empty_scene(tmp_path):
-    """splat-transform refuses an empty .splat; here it is the scene of no splats that writing
-    an empty scene makes, so the round trip holds."""
+def test_empty_file_is_refused_and_never_written(tmp_path):
+    """An empty .splat cannot be told from a failed download (the format has no header):
+    reading one says it is empty, as splat-transform refuses it too, and an empty scene is
+    not written as one."""
     out = tmp_path / "empty.splat"
-    arap_gs.save_splats(scene_of(np.zeros((0, 3))), out)
-    assert out.stat().st_size == 0
-    assert len(arap_gs.load_splats(out)) == 0
+    with pytest.raises(ValueError, match="empty.splat: a .splat file of 0 splats would be an empty file"):
+        arap_gs.save_splats(scene_of(np.zeros((0, 3))), out)
+    assert not out.exists()
+    out.write_bytes(b"")
+    with pytest.raises(ValueError, match="empty.splat: the file is empty"):
+        arap_gs.load_splats(out)
 
 
 def test_the_name_is_what_makes_it_a_splat(tmp_path):

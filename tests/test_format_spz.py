@@ -444,10 +444,12 @@ def test_truncated_v4_streams(tmp_path):
 
 def test_counts_larger_than_the_data(tmp_path):
     refused(legacy_file(tmp_path / "a.spz", count=10, body=bytes(20)), "truncated")
-    refused(legacy_file(tmp_path / "b.spz", count=0xFFFFFFFF, body=bytes(20)), "count larger than the data")
+    refused(legacy_file(tmp_path / "b.spz", count=0xFFFFFFFF, body=bytes(20)), "declares 4294967295 Gaussians",
+            "max_gaussians=4294967295")
     streams = random_streams(10, 0)
     toc = [(len(zstd().ZstdCompressor().compress(s)), len(s)) for s in streams]
-    refused(v4_file(tmp_path / "c.spz", 0xFFFFFFFF, 0, streams, toc=toc), "count larger than the data")
+    refused(v4_file(tmp_path / "c.spz", 0xFFFFFFFF, 0, streams, toc=toc), "declares 4294967295 Gaussians",
+            "max_gaussians=4294967295")
 
 
 def test_decompression_bomb(tmp_path):

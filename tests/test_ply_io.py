@@ -279,9 +279,9 @@ def test_nonfinite_values_are_counted_and_can_be_dropped(tmp_path):
 
 
 def test_missing_file_and_directory(tmp_path):
-    with pytest.raises(ValueError, match="nope.ply: cannot open"):
+    with pytest.raises(ValueError, match="nope.ply: file not found"):
         arap_gs.load_ply(tmp_path / "nope.ply")
-    with pytest.raises(ValueError, match="not a regular file"):
+    with pytest.raises(ValueError, match="a folder, not a file"):
         arap_gs.load_ply(tmp_path)
 
 

@@ -11,6 +11,8 @@ again whatever it is given (its messages name the argument as well).
 
 import math
 import numbers
+import os
+import stat
 
 import numpy as np
 
@@ -147,6 +149,69 @@ def optional_dict(value, name, expected="a dict returned by an earlier call"):
     if value is not None and not isinstance(value, dict):
         refuse(name, expected, got=type(value).__name__)
     return value
+
+
+def path(value, name="path"):
+    """A file or folder name as the engine takes it: bytes, in the file system's encoding.
+
+    Accepts ``str`` (also one holding the surrogates ``os.listdir`` gives for bytes that are
+    not UTF-8), ``bytes`` and ``os.PathLike``; the name reaches the engine byte for byte, and
+    messages show the bytes that are not UTF-8 as ``\\xNN``.
+    """
+    if not isinstance(value, (str, bytes, os.PathLike)):
+        refuse(name, "a file name (str, bytes or os.PathLike)", got=type(value).__name__)
+    encoded = os.fsencode(value)
+    if not encoded:
+        refuse(name, "a file name", value)
+    if b"\0" in encoded:
+        refuse(name, "a file name without NUL bytes", got=shown_path(encoded))
+    return encoded
+
+
+def shown_path(value):
+    """A file name as a message shows it: text, with bytes that are not UTF-8 as ``\\xNN``."""
+    return os.fsencode(value).decode("utf-8", "backslashreplace")
+
+
+def regular_file(value, what="file"):
+    """The bytes name of an existing regular file (what Python-side readers open).
+
+    Raises ValueError naming the file when it is missing, a folder, or not a regular file (a
+    FIFO would block ``open`` forever; a device or socket is never an input).
+    """
+    encoded = path(value)
+    try:
+        mode = os.stat(encoded).st_mode
+    except OSError as exc:
+        reason = "not found" if isinstance(exc, FileNotFoundError) else f"cannot be read ({exc.strerror})"
+        raise ValueError(f"{shown_path(encoded)}: {what} {reason}") from None
+    if stat.S_ISDIR(mode):
+        raise ValueError(f"{shown_path(encoded)}: a folder, not a {what}")
+    if not stat.S_ISREG(mode):
+        kind = "a FIFO (named pipe)" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode) else \
+            "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "not a regular file"
+        raise ValueError(f"{shown_path(encoded)}: {kind}, not a {what} (only regular files are read)")
+    return encoded
+
+
+def read_text_file(value, what="file"):
+    """The UTF-8 text of a regular file; ValueError naming the file for anything else."""
+    encoded = regular_file(value, what)
+    try:
+        with open(encoded, "rb") as f:
+            data = f.read()
+    except OSError as exc:
+        raise ValueError(f"{shown_path(encoded)}: cannot read the {what} ({exc.strerror})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{shown_path(encoded)}: the {what} is not UTF-8 text (byte {exc.start})") from None
+
+
+def max_gaussians(value, name="max_gaussians"):
+    """The memory rule's override: None (the rule: a compressed file decodes to at most 64x its
+    size) or a count >= 0 (at most that many Gaussians, whatever the file's size)."""
+    return -1 if value is None else integer(value, name, minimum=0)
 
 
 def scene(value, name="scene"):

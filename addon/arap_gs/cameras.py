@@ -20,7 +20,6 @@ Only the pinhole projection is modelled: cameras with lens distortion are
 replaced by their pinhole part, and the returned warnings say so.
 """
 
-import os
 
 import numpy as np
 
@@ -62,8 +61,8 @@ def load_cameras(path, images_dir=None, require_images=False):
     camera's, raises ValueError. Bad files raise ValueError naming the file (and
     line, for COLMAP text) and the problem.
     """
-    images_dir = "" if images_dir is None else os.fspath(images_dir)
-    return core().load_cameras(os.fspath(path), images_dir, bool(require_images), _image_size_reader())
+    images_dir = b"" if images_dir is None else check.path(images_dir, "images_dir")
+    return core().load_cameras(check.path(path), images_dir, bool(require_images), _image_size_reader())
 
 
 def _image_size_reader():
@@ -94,7 +93,7 @@ def read_colmap(folder, points=True):
     track_offsets (N+1,), track_image_ids, track_point2d_index (point i is seen
     at [track_offsets[i], track_offsets[i+1])).
     """
-    return core().read_colmap_model(os.fspath(folder), bool(points))
+    return core().read_colmap_model(check.path(folder, "folder"), bool(points))
 
 
 def orbit_cameras(

@@ -3,9 +3,9 @@
 Each command lives in ``arap_gs/commands/<name>.py`` and provides
 ``add_parser(subparsers)`` and ``run(args) -> int``. Every engine error is
 reported as one line on stderr: bad input (ValueError) with exit status 2, a
-failed output (OSError) with 1, a solve that cannot proceed (arap_gs.SolverError)
-with 3, a compiled module that cannot be loaded (ImportError) with 4, an
-interruption (Ctrl-C, arap_gs.Cancelled) with 130.
+failed output (OSError) or allocation (MemoryError) with 1, a solve that cannot
+proceed (arap_gs.SolverError) with 3, a compiled module that cannot be loaded
+(ImportError) with 4, an interruption (Ctrl-C, arap_gs.Cancelled) with 130.
 """
 
 import argparse
@@ -13,7 +13,7 @@ import importlib
 import sys
 
 # Commands in the order `--help` lists them.
-COMMANDS = ["info", "convert", "deform", "render", "refine", "cameras", "metrics"]
+COMMANDS = ["info", "convert", "deform", "animate", "render", "refine", "cameras", "metrics"]
 
 
 def build_parser():
@@ -53,4 +53,5 @@ def _errors():
             (KeyboardInterrupt, 130, lambda e: "interrupted"),
             (ImportError, 4, lambda e: f"error: {e}"),
             (ValueError, 2, lambda e: f"error: {e}"),
+            (MemoryError, 1, lambda e: f"error: not enough memory ({e or 'an allocation failed'})"),
             (OSError, 1, lambda e: f"error: {e}")]

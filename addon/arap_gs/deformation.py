@@ -25,6 +25,7 @@ import os
 
 import numpy as np
 
+from . import _validate as check
 from .native import core
 
 __all__ = ["deform", "Deformer", "load_recipe", "validate_recipe", "transform_scene", "rotate_sh", "knn",
@@ -40,20 +41,11 @@ def parse_recipe(recipe, source="recipe"):
     """
     if isinstance(recipe, core().Recipe):
         return recipe
-    if isinstance(recipe, (str, os.PathLike)):
-        path = os.fspath(recipe)
-        return core().parse_recipe(_read_recipe_file(path), path)
+    if isinstance(recipe, (str, bytes, os.PathLike)):
+        return core().parse_recipe(check.read_text_file(recipe, "recipe"), check.shown_path(recipe))
     if not isinstance(recipe, dict):
         raise ValueError(f"{source}: expected a dict or a path to a JSON file, got {type(recipe).__name__}")
     return core().parse_recipe(_json_text(recipe, source), source)
-
-
-def _read_recipe_file(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot read recipe ({exc.strerror})") from None
 
 
 def _json_text(value, source):
@@ -74,7 +66,7 @@ def _numpy_to_json(value):
 
 def load_recipe(path):
     """Reads a recipe JSON file, validates it and returns it with defaults filled in."""
-    return json.loads(parse_recipe(os.fspath(path)).to_json())
+    return json.loads(parse_recipe(check.path(path)).to_json())
 
 
 def validate_recipe(recipe):

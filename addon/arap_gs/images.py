@@ -69,13 +69,13 @@ def read_image(path, alpha=False, return_info=False):
     channels (in the file), bits_per_sample, is_float, has_alpha, format.
     Missing, corrupt and unsupported files raise ValueError naming the file.
     """
-    pixels, info = _image_core().read_image(os.fspath(path), bool(alpha))
+    pixels, info = _image_core().read_image(check.path(path), bool(alpha))
     return (pixels, info) if return_info else pixels
 
 
 def read_image_info(path):
     """The header of an image file (see :func:`read_image`), without its pixels."""
-    return _image_core().read_image_info(os.fspath(path))
+    return _image_core().read_image_info(check.path(path))
 
 
 def write_image(image, path, bits=None, quality=95):
@@ -88,4 +88,4 @@ def write_image(image, path, bits=None, quality=95):
     if pixels.ndim == 3 and pixels.shape[2] not in (1, 3, 4):
         check.refuse("image", "1, 3 or 4 channels", pixels.shape[2])
     bits = 0 if bits is None else check.integer(bits, "bits")  # the format's own range is checked by the engine
-    _image_core().write_image(pixels, os.fspath(path), bits, check.integer(quality, "quality"))
+    _image_core().write_image(pixels, check.path(path), bits, check.integer(quality, "quality"))

@@ -37,7 +37,7 @@ def __getattr__(name):
     raise AttributeError(name)
 
 
-def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False):
+def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False, max_gaussians=None):
     """Reads a splat scene in any supported format, recognised by its contents.
 
     Formats: the standard 3DGS PLY (binary or ASCII), PlayCanvas compressed PLY,
@@ -48,9 +48,17 @@ def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False):
     level-of-detail set (default the finest). Raises ValueError naming the file
     for anything unreadable. With ``return_info`` returns ``(scene, info)``: info
     has ``format``, ``detail``, ``dropped_nonfinite`` and ``lod_levels``.
+
+    The memory rule: a compressed file (SPZ, SOG) may decode to at most 64 times
+    its size on disk (real captures reach under 14x); a file declaring more is
+    refused before anything is allocated. ``max_gaussians`` replaces the rule by a
+    count: at most that many Gaussians are read, whatever the file's size.
+    ``path`` may be ``str``, ``bytes`` or ``os.PathLike`` (names that are not UTF-8
+    included).
     """
     level = -1 if lod_level is None else check.integer(lod_level, "lod_level", minimum=0)
-    scene, info = core().read_scene(os.fspath(path), bool(drop_nonfinite), level)
+    limit = check.max_gaussians(max_gaussians)
+    scene, info = core().read_scene(check.path(path), bool(drop_nonfinite), level, limit)
     return (scene, info) if return_info else scene
 
 
@@ -67,16 +75,16 @@ def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_sour
         check.refuse("format", "one of " + ", ".join(FORMATS), format)
     degree = -1 if sh_degree is None else check.integer(sh_degree, "sh_degree", minimum=0, maximum=3)
     version = check.integer(spz_version, "spz_version", minimum=3, maximum=4)
-    core().write_scene(check.scene(scene), os.fspath(path), format or "", degree, bool(ascii),
+    core().write_scene(check.scene(scene), check.path(path), format or "", degree, bool(ascii),
                        bool(keep_source_layout), version)
 
 
 def splat_format(path):
     """The format of an existing file or folder, from its contents (one of ``FORMATS``)."""
-    return core().detect_scene_format(os.fspath(path))
+    return core().detect_scene_format(check.path(path))
 
 
-def load_ply(path, drop_nonfinite=False, return_info=False):
+def load_ply(path, drop_nonfinite=False, return_info=False, max_gaussians=None):
     """Reads a standard 3DGS PLY (binary or ASCII).
 
     Raises ValueError naming the file for anything that is not a readable 3DGS
@@ -84,7 +92,7 @@ def load_ply(path, drop_nonfinite=False, return_info=False):
     With ``return_info`` returns ``(scene, info)`` where info has the file
     ``format`` and the number of ``dropped_nonfinite`` Gaussians.
     """
-    scene, info = core().read_ply(os.fspath(path), bool(drop_nonfinite))
+    scene, info = core().read_ply(check.path(path), bool(drop_nonfinite), check.max_gaussians(max_gaussians))
     return (scene, info) if return_info else scene
 
 
@@ -96,7 +104,7 @@ def save_ply(scene, path, ascii=False, keep_source_layout=True):
     the same bytes); otherwise, and for scenes made in memory, the standard
     3DGS layout followed by the extra properties.
     """
-    core().write_ply(check.scene(scene), os.fspath(path), bool(ascii), bool(keep_source_layout))
+    core().write_ply(check.scene(scene), check.path(path), bool(ascii), bool(keep_source_layout))
 
 
 def scene_from_arrays(means, f_dc, opacity, log_scales, rotations, f_rest=None, normals=None):

@@ -66,3 +66,10 @@ def write_json(path, data):
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def add_max_gaussians(parser):
+    """``--max-gaussians N``: the memory rule's override for every command that reads a scene."""
+    parser.add_argument("--max-gaussians", metavar="N", type=int,
+                        help="read at most N Gaussians, also from a compressed file that decodes to more than "
+                             "64x its size (which is refused by default as a decompression bomb)")

@@ -8,7 +8,7 @@ contents); OUT's name picks the format written (``.ply``, ``.compressed.ply``, `
 import json
 import time
 
-from ._util import StageProgress, check_output_path
+from ._util import StageProgress, add_max_gaussians, check_output_path
 
 
 def add_parser(sub):
@@ -26,6 +26,7 @@ def add_parser(sub):
     p.add_argument("--spz-version", metavar="V", type=int, default=4, choices=[3, 4], help="SPZ version (4)")
     p.add_argument("--ascii", action="store_true", help="PLY output: write ASCII")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
+    add_max_gaussians(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     return p
 
@@ -38,6 +39,7 @@ def run(args):
     t0 = time.perf_counter()
     progress.message(f"reading {args.input}")
     scene, read = load_splats(args.input, drop_nonfinite=args.drop_nonfinite, lod_level=args.lod_level,
+                              max_gaussians=args.max_gaussians,
                               return_info=True)
     t_read = time.perf_counter() - t0
     progress.message(f"{scene.count} Gaussians, SH degree {scene.sh_degree} ({read['detail'] or read['format']})")

@@ -2,7 +2,7 @@
 
 import time
 
-from ._util import StageProgress, check_output_path, write_json
+from ._util import StageProgress, add_max_gaussians, check_output_path, write_json
 
 
 def add_parser(sub):
@@ -15,6 +15,7 @@ def add_parser(sub):
                    help="the edited scene; its name picks the format (.ply, .compressed.ply, .splat, .spz, .sog)")
     p.add_argument("--report", metavar="REPORT.json", help="write parameters, timings, energies and counts")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
+    add_max_gaussians(p)
     p.add_argument("--ascii", action="store_true", help="PLY output: write ASCII")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     return p
@@ -31,7 +32,8 @@ def run(args):
     t0 = time.perf_counter()
     recipe = parse_recipe(args.recipe)  # checked before the scene is loaded; the Deformer takes it as it is
     progress.message(f"loading {args.scene}")
-    scene, read = load_splats(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True)
+    scene, read = load_splats(args.scene, drop_nonfinite=args.drop_nonfinite, return_info=True,
+                              max_gaussians=args.max_gaussians)
     t_load = time.perf_counter() - t0
     progress.message(f"{scene.count} Gaussians, SH degree {scene.sh_degree}")
 

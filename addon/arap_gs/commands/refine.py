@@ -11,6 +11,8 @@ import os
 import sys
 import time
 
+from ._util import add_max_gaussians
+
 
 def add_parser(sub):
     p = sub.add_parser(
@@ -20,6 +22,7 @@ def add_parser(sub):
     )
     p.add_argument("deformed", metavar="DEFORMED", help="the edited scene (any splat format)")
     p.add_argument("--original", metavar="ORIGINAL", required=True, help="the scene before the edit")
+    add_max_gaussians(p)
     p.add_argument("-o", "--output", metavar="OUT", required=True,
                    help="where to write the refined scene (its name picks the format)")
     p.add_argument("--report", metavar="REPORT.json", help="write losses, PSNRs and timings here")
@@ -109,8 +112,8 @@ def run(args):
             check_output_path(path, args.deformed, args.original)
     if args.images and not args.cameras:
         raise ValueError("--images needs --cameras (the dataset's camera file)")
-    deformed = load_splats(args.deformed)
-    original = load_splats(args.original)
+    deformed = load_splats(args.deformed, max_gaussians=args.max_gaussians)
+    original = load_splats(args.original, max_gaussians=args.max_gaussians)
     prior = load_prior(args.prior, command_scale=args.prior_scale)
     settings = dict(update_every=args.update_every, views_per_update=args.views_per_update,
                     background=comma_separated_numbers(args.background, 3, "--background"), eval_every=args.eval_every,

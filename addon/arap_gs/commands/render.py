@@ -12,6 +12,8 @@ import sys
 
 import numpy as np
 
+from ._util import add_max_gaussians
+
 
 def add_parser(sub):
     p = sub.add_parser(
@@ -36,6 +38,7 @@ def add_parser(sub):
                    help="orbit: the scene's up direction (0,-1,0: y-down COLMAP/3DGS; 0,0,1: z-up)")
     p.add_argument("--elevation", metavar="DEG", type=float, default=15.0, help="orbit elevation in degrees (15)")
     p.add_argument("--fov", metavar="DEG", type=float, default=50.0, help="orbit horizontal field of view (50)")
+    add_max_gaussians(p)
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     return p
 
@@ -83,7 +86,7 @@ def run(args):
 
     progress = StageProgress(args.quiet)
     progress("load scene", 0.0)
-    scene = load_splats(args.scene)
+    scene = load_splats(args.scene, max_gaussians=args.max_gaussians)
     if args.orbit is not None:
         if args.index is not None:
             raise ValueError("--index selects a dataset camera; it cannot be used with --orbit")
