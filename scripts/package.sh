@@ -2,7 +2,8 @@
 # Builds the installable add-on: dist/arap_gs-<version>-linux-x86_64.zip, a zip of the
 # arap_gs/ package with the compiled engine inside for both Python ABIs Blender uses
 # (cp311: Blender 3.4 - 5.0; cp313: 5.1+, built in a Debian 13 root), bl_info (Blender
-# 3.4 - 4.1 legacy installer) and blender_manifest.toml (4.2+ extensions) both.
+# 3.4 - 4.1 legacy installer) and blender_manifest.toml (4.2+ extensions) both, and the default
+# image prior's model (ESRGAN slim, from the model cache setup.sh fills; see make_addon_zip.py).
 # Usage: bash scripts/package.sh [--no-build] [--abis cp311|cp313|cp311,cp313]
 #   --no-build   zip what is built (the tests use this)
 #   --abis       the ABIs the zip is for (default both; a zip missing one is refused)

@@ -1,11 +1,13 @@
 """The add-on zip that scripts/package.sh builds."""
 
+import hashlib
 import re
 import shutil
 import subprocess
 import zipfile
 
 import arap_gs
+from arap_gs.bridge.prior_models import BUNDLED, MODEL_FILES
 from conftest import ROOT
 
 
@@ -32,6 +34,12 @@ def test_zip_holds_package_engine_and_both_manifests(tmp_path):
     for required in ("arap_gs/__init__.py", "arap_gs/blender_manifest.toml", "arap_gs/blender/__init__.py",
                      "arap_gs/_core.pyi", "arap_gs/_image.pyi", "arap_gs/_refine.pyi"):
         assert required in names
+    # The default prior's model (ESRGAN slim, MIT): the pinned files, its licence among them, so that
+    # Refine works from the zip alone (tests/blender/check_refine.py refines with it from the zip).
+    with zipfile.ZipFile(path) as z:
+        for relative, sha256 in BUNDLED.items():
+            assert hashlib.sha256(z.read(f"arap_gs/models/{relative}")).hexdigest() == sha256, relative
+        assert "MIT License" in z.read("arap_gs/models/esrgan-slim/LICENSE").decode()
     manifest = zipfile.ZipFile(path).read("arap_gs/blender_manifest.toml").decode()
     assert f'version = "{arap_gs.__version__}"' in manifest
     assert re.search(r'^blender_version_min = "4\.2\.0"', manifest, re.M)
@@ -105,3 +113,37 @@ def test_missing_engine_is_refused(tmp_path):
     proc = subprocess.run(["/usr/bin/python3", str(ROOT / "scripts" / "make_addon_zip.py"), str(package),
                            str(tmp_path / "dist")], capture_output=True, text=True)
     assert proc.returncode != 0 and "no compiled _core" in proc.stderr
+
+
+def model_cache(tmp_path, change=None):
+    """A copy of the bundled model's files in a cache of their own; ``change(files)`` may alter it."""
+    cache = tmp_path / "models"
+    for relative in BUNDLED:
+        (cache / relative).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(ROOT / ".cache" / "models" / relative, cache / relative)
+    if change:
+        change(cache)
+    return cache
+
+
+def test_the_default_prior_is_what_the_bundle_holds():
+    """The bundle is the default prior's every file: Refine with its defaults needs no other."""
+    assert set(MODEL_FILES["esrgan:slim"]) <= set(BUNDLED)
+
+
+def test_a_zip_without_the_default_prior_is_refused_unless_asked_for(tmp_path):
+    package = fake_package(tmp_path, ["311", "313"])
+    missing = model_cache(tmp_path, lambda c: (c / "esrgan-slim/models/x2/group1-shard1of1.bin").unlink())
+    proc = make_zip(package, "--models", str(missing))
+    assert proc.returncode != 0 and "group1-shard1of1.bin is missing" in proc.stderr and "--without-models" in proc.stderr
+    proc = make_zip(package, "--without-models")
+    assert proc.returncode == 0, proc.stderr
+    assert "carries no prior model" in proc.stderr
+    assert not any("/models/" in n for n in zipfile.ZipFile(proc.stdout.strip()).namelist())
+
+
+def test_a_changed_model_file_is_refused(tmp_path):
+    package = fake_package(tmp_path, ["311", "313"])
+    changed = model_cache(tmp_path, lambda c: (c / "esrgan-slim/models/x2/model.json").write_text("{}"))
+    proc = make_zip(package, "--models", str(changed))
+    assert proc.returncode != 0 and "model.json has sha256" in proc.stderr

@@ -293,9 +293,10 @@ def test_rendered_shading_shows_the_selected_splat_with_a_box_not_an_outline_ove
 
 @needs_xvfb
 def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
-    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc, F12."""
+    """A real window under Xvfb: the ARAP-GS tab, Rendered shading, Deform + Ctrl-Z, Refine + Esc (its
+    progress bar in the status bar), F12, and the file browsers of File > Export and File > Import."""
     results = window_results(tmp_path, addon_zip, "window_session.py", tmp_path / "window", timeout=240)
-    assert results["steps"][-1] == "finish_f12"
+    assert results["steps"][-1] == "imported"
 
     shot = read_png(results["screenshot"])
     assert shot.shape[:2] == (800, 1280)
@@ -323,6 +324,33 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["state_after_refine"] == "finished"
     assert results["f_dc_after_refine"] != results["f_dc_before_refine"]  # a full run writes its result
     assert saturated_fraction(read_png(results["f12"])) > 0.05
+
+    # Refine's progress: the status bar shows a bar filled to the job's fraction, and its status line
+    progress = results["refine_progress"]
+    assert 0.05 <= progress["drawn_fraction"] < 1 and "iteration" in progress["status"]
+    height = progress["status_bar"][3]
+    strip = read_png(progress["screenshot"])[800 - height:, :, :3].astype(int)
+    filled = ((strip[..., 2] - strip[..., 0]) > 30).any(axis=0).sum()  # the bar's blue fill, in columns
+    assert abs(filled - progress["drawn_fraction"] * progress["bar_px"]) <= 3, (filled, progress)
+
+    # File > Export > Gaussian Splat: the browser's sidebar draws the options (a property named
+    # "layout" once hid Operator.layout, and draw() failed on every redraw: a blank sidebar)
+    assert results["export_invoke"] == ["RUNNING_MODAL"]
+    assert "io_ply.py" not in window_results.last.stderr, window_results.last.stderr[-3000:]
+    assert results["export_sidebar"] is not None  # Blender drops the sidebar when draw() fails
+    for shot, rows in (("export_ply", 6), ("export_spz", 5)):  # PLY: Layout and ASCII; SPZ: SPZ Version
+        x, y, w, h = results["export_sidebar"]["region"]
+        top = results["export_sidebar"]["window_height"] - (y + h)
+        sidebar = read_png(results[shot])[top:top + h, x:x + w, :3]
+        text_rows = (sidebar.max(axis=2) > 170).any(axis=1)
+        lines = int((text_rows[1:] & ~text_rows[:-1]).sum())  # runs of rows with text: one per option
+        assert lines >= rows, (shot, lines)
+    assert results["export_ply_layout"] == "SOURCE"  # the PLY layout's default, under its new name
+    # File > Import: a SOG folder's meta.json and a set's lod-meta.json are listed (the filter once hid
+    # them), other files are not; meta.json picked in the browser imports an object named after the folder
+    assert results["import_listed"] == {"browse/notes.txt": False, "browse/robot": True, "robot/meta.json": True,
+                                        "robot/means_l.webp": False, "set/lod-meta.json": True}
+    assert results["imported_name"] == "robot" and results["imported_count"] == 2000
 
 
 @needs_xvfb

@@ -31,9 +31,25 @@ def test_with_format_ending(path, fmt, expected):
 
 @pytest.mark.parametrize("path, expected", [
     ("/t/guitar.compressed.ply", "guitar"), ("/t/bike.spz", "bike"), ("/t/robot/meta.json", "robot"),
-    ("/t/set/lod-meta.json", "set"), ("/t/a.b.ply", "a.b"), ("/t/x.sog", "x"), ("/t/.spz", "Splat")])
+    ("/t/a.b.ply", "a.b"), ("/t/x.sog", "x"), ("/t/.spz", "Splat"), ("/t/0_0/meta.json", "0_0")])
 def test_splat_name(path, expected):
     assert splat_name(path) == expected
+
+
+def test_a_level_of_detail_set_is_named_after_its_folder_and_level(tmp_path):
+    """splat-transform writes a set as robot/lod-meta.json and one folder per level's part
+    (robot/0_0/meta.json, robot/2_0/meta.json, ...): the object is named after the scene."""
+    robot = tmp_path / "robot"
+    for part in ("0_0", "2_0", "2_1"):
+        (robot / part).mkdir(parents=True)
+        (robot / part / "meta.json").write_text("{}")
+    (robot / "lod-meta.json").write_text("{}")
+    assert splat_name(robot / "lod-meta.json") == "robot LOD 0"  # -1: the finest level, 0
+    assert splat_name(robot / "lod-meta.json", lod_level=3) == "robot LOD 3"
+    assert splat_name(robot / "2_0" / "meta.json") == "robot LOD 2"
+    assert splat_name(robot / "2_1" / "meta.json") == "robot LOD 2 part 1"
+    (robot / "lod-meta.json").unlink()  # without the set's file, 2_0 is a SOG folder like any other
+    assert splat_name(robot / "2_0" / "meta.json") == "2_0"
 
 
 def test_settings_refuse_bad_format_options():

@@ -3,7 +3,7 @@
 
 import pytest
 
-from arap_gs.bridge.line_breaks import fit_lines
+from arap_gs.bridge.line_breaks import STATUS_CHARS, fit_lines, status_line
 from arap_gs.bridge.live_release import MAX_CYCLE, RELEASE_CYCLES, ReleaseClock
 
 SETTLE = 0.3
@@ -92,3 +92,21 @@ def test_lines_use_the_width():
     lines = fit_lines("aa bb cc dd ee ff", 7 * 5, width_of)
     assert lines == ["aa bb", "cc dd", "ee ff"]
     assert fit_lines("one\ntwo", 700, width_of) == ["one", "two"]
+
+
+@pytest.mark.parametrize("message", [
+    "Refined biker in 212.4 s",
+    "Refine: the image prior ESRGAN (medium) needs esrgan-medium/models/x2/model.json, which none of these "
+    "folders holds: /home/artist/models; /opt/addons/arap_gs/models. In Blender: Edit > Preferences > Add-ons",
+    "A first sentence that is short. And then a second one that makes the whole message far too long for "
+    "the status bar of a window",
+    "x" * 300,
+])
+def test_a_status_line_fits_and_points_to_the_whole_message(message):
+    line = status_line(message)
+    assert len(line) <= STATUS_CHARS
+    if len(message) <= STATUS_CHARS:
+        assert line == message
+    else:
+        assert line.endswith("(details: Info editor)")
+        assert message.startswith(line.split("\u2026")[0].replace(" (details: Info editor)", ""))

@@ -171,3 +171,18 @@ def test_an_error_in_the_listener_fails_the_job(edit):
     job = RefineJob(deformed, original, cams, listener=listener, iterations=10, **OPTIONS).start()
     assert poll_until_done(job)[-1] == "failed"
     assert job.error is failure and job.result is None
+
+
+def test_the_summary_reports_the_wall_time_the_artist_waited(edit):
+    """Refine's report is the wall time from start to end (it once summed the engine's per-stage
+    seconds, which hold the stages and their total side by side: about twice the wait)."""
+    deformed, original, cams = edit
+    t0 = time.monotonic()
+    job = RefineJob(deformed, original, cams, iterations=5, **OPTIONS).start()
+    poll_until_done(job)
+    waited = time.monotonic() - t0
+    assert 0 < job.wall_seconds() <= waited
+    assert job.wall_seconds() == job.wall_seconds()  # fixed once the worker ended
+    reported = float(re.match(r"Refined cyl in (\d+\.\d) s \(", job.summary("cyl")).group(1))
+    assert abs(reported - job.wall_seconds()) <= 0.05
+    assert "5 iterations" in job.summary("cyl")

@@ -70,3 +70,28 @@ def test_bad_placement_and_kind_are_errors(fresh, data):
     empty = bpy.data.objects.new("NotASplat", bpy.data.meshes.new("m"))
     with pytest.raises(ValueError, match="no Gaussian splat layout"):
         api.recipe(empty)
+
+
+def test_the_type_attribute_table_holds_this_blender():
+    """tests/blender_type_attributes.json, which the plain-pytest property-name check reads, lists
+    this Blender's own attribute names of the types the add-on subclasses (regenerate with
+    tests/blender/type_attributes.py --update)."""
+    import json
+    import pathlib
+
+    from type_attributes import this_blender, version
+
+    table = json.loads((pathlib.Path(__file__).resolve().parents[1] / "blender_type_attributes.json").read_text())
+    assert version() in table, f"no entry for Blender {version()}: run type_attributes.py --update in this lane"
+    assert table[version()] == this_blender()
+
+
+def test_the_progress_bar_is_drawn_as_this_blender_can():
+    """compat.draw_progress_bar: UILayout.progress from 4.0 (factor, type, text), below it the splat
+    settings' read-only refine_progress drawn as a slider (the window lane draws that one)."""
+    functions = bpy.types.UILayout.bl_rna.functions
+    assert ("progress" in functions) == (bpy.app.version >= (4, 0, 0))
+    if "progress" in functions:
+        assert {"factor", "type", "text"} <= {p.identifier for p in functions["progress"].parameters}
+    prop = bpy.types.Object.bl_rna.properties["arap_gs"].fixed_type.properties["refine_progress"]
+    assert prop.is_readonly and prop.subtype == "PERCENTAGE"

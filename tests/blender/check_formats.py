@@ -20,7 +20,10 @@ def import_file(path, **options):
 def test_the_import_browser_lists_every_format():
     props = bpy.ops.arap_gs.import_ply.get_rna_type().properties
     shown = props["filter_glob"].default.split(";")
-    assert {"*.ply", "*.spz", "*.sog", "*.splat", "meta.json"} <= set(shown)
+    # Blender matches the patterns against whole paths: a SOG folder's meta.json needs "*/meta.json"
+    # (the browser itself is checked in a window: tests/blender/window_session.py).
+    assert {"*.ply", "*.spz", "*.sog", "*.splat", "*/meta.json", "*/lod-meta.json"} <= set(shown)
+    assert all(len(pattern) < 16 for pattern in shown)  # Blender copies each into 16 bytes
     exports = bpy.ops.arap_gs.export_ply.get_rna_type().properties
     assert {item.identifier for item in exports["file_format"].enum_items} == {"auto", "ply", *FORMATS}
 

@@ -174,7 +174,7 @@ def test_standard_layout_export(fresh, data, tmp_path, addon):
     source = data("fruit_drops/fruit_drops_minimal.ply")
     import_file(source)
     out = tmp_path / "std.ply"
-    assert bpy.ops.arap_gs.export_ply(filepath=str(out), layout="STANDARD") == {"FINISHED"}
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out), ply_layout="STANDARD") == {"FINISHED"}
     a, b = addon.load_ply(source), addon.load_ply(out)
     assert [p[0] for p in b.source_layout["properties"]] == [p[0] for p in a.source_layout["properties"]]
     for field in ("means", "normals", "f_dc", "f_rest", "opacity", "log_scales", "rotations"):

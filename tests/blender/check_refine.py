@@ -101,3 +101,52 @@ def test_refine_errors_are_clear(fresh, data):
         api.refine(obj, "EVERYWHERE", **SMALL)
     with pytest.raises(ValueError, match="has no cameras"):
         api.refine(obj, "SCENE", **SMALL)
+
+
+def test_refine_with_its_defaults_uses_the_model_the_installed_addon_carries(fresh, data, monkeypatch):
+    """Refine's default prior (esrgan: ESRGAN slim) works from the zip alone: the installed add-on
+    carries its model (arap_gs/models/), which is found with no Model Cache preference and no
+    $ARAPGS_MODEL_CACHE, and the refinement runs with it."""
+    import os
+
+    from arap_gs.blender import api
+    from arap_gs.blender.preferences import preferences
+    from arap_gs.bridge import prior_models
+
+    monkeypatch.delenv("ARAPGS_MODEL_CACHE", raising=False)
+    for name in ("prior", "model_cache"):  # the defaults (another check may have changed them)
+        preferences().property_unset(name)
+    assert all(os.path.isfile(os.path.join(prior_models.BUNDLED_DIR, f)) for f in prior_models.BUNDLED)
+    obj = deformed_playbot(data, api)
+    _, options = api.refine_settings(obj, "ORBIT")
+    assert options["prior"] == "esrgan" and options["model_cache"] == prior_models.BUNDLED_DIR
+    report = api.refine(obj, "ORBIT", iterations=2, size=32, orbit=2)
+    assert report["parameters"]["prior"].startswith("esrgan:slim") and not report.get("cancelled", False)
+
+
+def test_a_missing_prior_model_says_what_to_do_in_blender(fresh, data, tmp_path, monkeypatch):
+    """A prior whose model no folder holds is refused before the refinement starts, with a message
+    saying where the add-on looked and what to do in Blender (not a script an artist does not
+    have), and a short form for the status bar."""
+    from arap_gs.blender import api
+    from arap_gs.bridge.prior_models import PriorModelMissing
+
+    monkeypatch.delenv("ARAPGS_MODEL_CACHE", raising=False)
+    obj = deformed_playbot(data, api)
+    with pytest.raises(PriorModelMissing) as failure:
+        api.refine(obj, "ORBIT", prior="esrgan:medium", model_cache=str(tmp_path), **{k: SMALL[k] for k in (
+            "iterations", "size", "orbit")})
+    message = str(failure.value)
+    assert str(tmp_path) in message and "esrgan-medium/models/x2/model.json" in message
+    assert "Edit > Preferences > Add-ons > ARAP-GS" in message and "setup.sh" not in message
+    assert len(failure.value.short) <= 96 and "ESRGAN (medium)" in failure.value.short
+    from arap_gs.blender.preferences import preferences
+    prefs = preferences()
+    prefs.prior, prefs.model_cache = "esrgan:medium", str(tmp_path)
+    try:
+        bpy.context.view_layer.objects.active = obj
+        with pytest.raises(RuntimeError, match="Edit > Preferences > Add-ons > ARAP-GS"):
+            bpy.ops.arap_gs.refine(cameras="ORBIT")
+    finally:
+        prefs.property_unset("prior")
+        prefs.property_unset("model_cache")

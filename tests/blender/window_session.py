@@ -18,6 +18,7 @@ import bpy
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import window_file_browser  # noqa: E402
 from window_steps import open_sidebar_tab, run_steps, screenshot, sidebar_region, view3d  # noqa: E402
 
 ARGS = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
@@ -117,12 +118,34 @@ def start_refine_then_escape():
     """Deform, start Refine (modal, worker thread), then press Esc while it runs."""
     window, area, regions = view3d()
     prefs = bpy.context.preferences.addons["arap_gs"].preferences
-    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 400, 64, 4
+    prefs.prior, prefs.refine_iterations, prefs.refine_size, prefs.refine_orbit = "none", 3000, 64, 4
     bpy.context.view_layer.objects.active = bpy.data.objects["Figure"]
     with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
         assert bpy.ops.arap_gs.deform() == {"FINISHED"}
         RESULTS["f_dc_before_refine"] = float(f_dc("Figure").sum())
         RESULTS["refine_invoke"] = list(bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT"))
+
+
+def refine_progress_screenshot():
+    """While Refine runs: the status bar's progress bar and status line, and the sidebar's bar, once
+    the status bar has drawn some progress."""
+    from arap_gs.blender.refine_progress import BAR_UNITS, LAST_DRAWN
+    from arap_gs.blender.ui_state import REFINE_PROGRESS
+
+    from arap_gs.blender.ui_state import REFINE_STATES
+
+    drawn = LAST_DRAWN.get("Figure", 0.0)
+    if drawn < 0.05:
+        if time.monotonic() - RESULTS.setdefault("refine_wait", time.monotonic()) > 60:
+            raise RuntimeError(f"no progress drawn in 60 s: {LAST_DRAWN}, {REFINE_PROGRESS}, {REFINE_STATES}")
+        return False  # the renders and the first iterations first
+    window = bpy.context.window_manager.windows[0]
+    bottom = min(a.y for a in window.screen.areas)  # the status bar (a global area) lies below the screen's
+    RESULTS["refine_progress"] = {"drawn_fraction": drawn, "status": REFINE_PROGRESS["Figure"][1],
+                                  "bar_px": BAR_UNITS * 20 * bpy.context.preferences.system.ui_scale,
+                                  "status_bar": [0, 0, window.width, bottom], "sidebar": sidebar_region(),
+                                  "screenshot": screenshot(os.path.join(OUT, "refine_progress.png"))}
+    return True
 
 
 def press_escape():
@@ -177,8 +200,9 @@ def finish_f12():
 
 STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, sidebar_screenshot), (0.5, front_orthographic_view),
          (4.0, ortho_screenshot), (0.5, hide_splats), (2.0, nothing_to_draw_screenshot), (2.0, deform_and_undo),
-         (0.5, start_refine_then_escape), (3.0, press_escape), (1.0, check_escape_restored),
-         (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12), (0.5, finish_f12)]
+         (0.5, start_refine_then_escape), (0.5, refine_progress_screenshot), (0.2, press_escape),
+         (1.0, check_escape_restored), (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12),
+         (0.5, finish_f12)] + window_file_browser.make_steps(RESULTS, OUT)
 
 
 run_steps(STEPS, RESULTS, OUT)

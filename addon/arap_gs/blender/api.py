@@ -49,7 +49,7 @@ def import_splats(filepath, settings=None, collection=None, **options):
     context = _context()
     scene = load_splats(settings.filepath, drop_nonfinite=settings.drop_nonfinite,
                         lod_level=None if settings.lod_level < 0 else settings.lod_level)
-    name = splat_name(settings.filepath)
+    name = splat_name(settings.filepath, settings.lod_level)
     collection = collection or context.collection or context.scene.collection
     obj = so.create_splat_object(scene, name, collection, source_path=os.path.abspath(settings.filepath),
                                  axis=settings.axis, quality=settings.quality)
@@ -284,7 +284,7 @@ def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=Non
     splat = _editable(_splat(splat))
     prefs = preferences()
     prior = prior or (prefs.prior_spec() if prefs is not None else REFINE_DEFAULTS["prior"])
-    model_cache = model_cache or (prefs.model_cache if prefs is not None and prefs.model_cache else None)
+    model_cache = prior_model_cache(prior, model_cache or (prefs.model_cache if prefs is not None else None))
     size = size or (prefs.refine_size if prefs is not None else REFINE_DEFAULTS["size"])
     orbit = orbit or (prefs.refine_orbit if prefs is not None else REFINE_DEFAULTS["orbit"])
     if iterations is None and prefs is not None and prefs.refine_iterations > 0:
@@ -304,6 +304,31 @@ def refine_settings(splat, cameras="ORBIT", dataset=None, images=None, prior=Non
             raise ValueError("cameras DATASET: give the dataset's camera file or COLMAP model folder")
         camera_arg, images_arg = os.fspath(dataset), (os.fspath(images) if images else None)
     return (deformed, original, camera_arg, images_arg), options
+
+
+def prior_model_cache(prior, preference=None):
+    """The model cache folder that holds ``prior``'s model: ``preference`` (the Model Cache
+    preference), ``$ARAPGS_MODEL_CACHE``, the models the add-on carries (the default prior's), the
+    source tree's cache. PriorModelMissing (a ValueError saying what to do in Blender) when none
+    holds it; ``preference`` as it is for priors that need no model cache (none, paths, commands)."""
+    from ..bridge import prior_models
+    from ..refinement import model_cache_dir
+
+    if prior_models.model_files(prior) is None:
+        return os.fspath(bpy_path(preference)) if preference else None
+    folders = prior_models.search_folders(bpy_path(preference) if preference else None,
+                                          os.environ.get("ARAPGS_MODEL_CACHE"), os.fspath(model_cache_dir()))
+    found = prior_models.find_model_cache(prior, folders)
+    if found is None:
+        raise prior_models.missing_model(prior, folders)
+    return found
+
+
+def bpy_path(path):
+    """An absolute file path from a preference or property that may be Blender-relative ("//...")."""
+    import bpy
+
+    return bpy.path.abspath(os.fspath(path))
 
 
 def refine(splat, cameras="ORBIT", progress=None, **settings):

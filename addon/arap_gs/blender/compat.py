@@ -150,3 +150,13 @@ def set_font_size(font_id, points, ui_scale):
         blf.size(font_id, points * ui_scale)
     except TypeError:
         blf.size(font_id, points, int(72 * ui_scale))
+
+
+def draw_progress_bar(layout, settings, fraction, label):
+    """A progress bar reading "LABEL ... N %": UILayout.progress (4.0+); below, the splat settings'
+    read-only ``refine_progress`` drawn as a slider, which fills to the same fraction and shows the
+    percentage itself."""
+    if hasattr(layout, "progress"):
+        layout.progress(factor=fraction, type="BAR", text=f"{label}: {100 * fraction:.0f} %")
+    else:
+        layout.prop(settings, "refine_progress", text=label, slider=True)

@@ -6,6 +6,7 @@ import json
 import bpy
 
 from .. import capabilities, native
+from . import refine_progress
 from .adapter import handles as ah
 from .adapter import splat_object as so
 from .selection import active_splat
@@ -91,9 +92,9 @@ class ARAPGS_PT_handles(SplatSubpanel, bpy.types.Panel):
             icon = "PINNED" if empty.arap_gs_handle.kind == "ANCHOR" else "EMPTY_ARROWS"
             active = context.active_object == empty
             label = empty.name[len(splat.name) + 1:] if empty.name.startswith(splat.name + ".") else empty.name
-            row.operator("arap_gs.select_handle", text=label, icon=icon, depress=active).name = empty.name
+            row.operator("arap_gs.select_handle", text=label, icon=icon, depress=active).handle_name = empty.name
             row.prop(empty, "empty_display_size", text="r")
-            row.operator("arap_gs.remove_handle", text="", icon="X").name = empty.name
+            row.operator("arap_gs.remove_handle", text="", icon="X").handle_name = empty.name
         row = layout.row(align=True)
         row.operator("arap_gs.handles_to_rest", text="To Rest", icon="LOOP_BACK")
         row.operator("arap_gs.set_handle_rest", text="Set Rest", icon="CHECKMARK")
@@ -120,6 +121,8 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row.operator("arap_gs.refine", text="Refining... (Esc)" if running else "Refine",
                      icon="SHADERFX").cameras = "ORBIT"
         row.operator("arap_gs.refine", text="", icon="CAMERA_DATA").cameras = "SCENE"
+        if running:
+            refine_progress.draw_bar(layout, splat)
         if missing is not None:
             draw_label(layout.box(), context, missing, icon="INFO")
         column = layout.column(align=True)

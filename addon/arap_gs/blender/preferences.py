@@ -35,21 +35,23 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
 
     prior: EnumProperty(
         name="Image Prior", description="What enhances the renders that supervise the refinement",
-        items=[("esrgan", "ESRGAN (slim)", "UpscalerJS ESRGAN x2, slim model (fetched by scripts/setup.sh)"),
-               ("esrgan:medium", "ESRGAN (medium)", "UpscalerJS ESRGAN x2, medium model"),
-               ("esrgan:thick", "ESRGAN (thick)", "UpscalerJS ESRGAN x2, thick model"),
+        items=[("esrgan", "ESRGAN (slim)", "UpscalerJS ESRGAN x2, slim model: carried in the add-on, works as installed"),
+               ("esrgan:medium", "ESRGAN (medium)", "UpscalerJS ESRGAN x2, medium model (its files: see Model Cache)"),
+               ("esrgan:thick", "ESRGAN (thick)", "UpscalerJS ESRGAN x2, thick model (its files: see Model Cache)"),
                ("realesrgan:general", "Real-ESRGAN (general x4v3)",
-                "Real-ESRGAN x4, realesr-general-x4v3: compact, fast (fetched by scripts/setup.sh)"),
+                "Real-ESRGAN x4, realesr-general-x4v3: compact, fast (its files: see Model Cache)"),
                ("realesrgan:x4plus", "Real-ESRGAN (x4plus)",
-                "Real-ESRGAN x4, RealESRGAN_x4plus: 23 RRDB blocks, about 14x slower than general"),
+                "Real-ESRGAN x4, RealESRGAN_x4plus: 23 RRDB blocks, about 14x slower than general (its files: see "
+                "Model Cache)"),
                ("none", "None", "No enhancement: supervise with the renders themselves (the paper's ablation)"),
                ("CUSTOM", "Custom",
                 "A prior spec: esrgan:PATH, realesrgan:PATH.param, torchscript:PATH or command:TEMPLATE")],
         default="esrgan")
     prior_custom: StringProperty(name="Custom Prior", description="Prior spec used when Image Prior is Custom")
     model_cache: StringProperty(
-        name="Model Cache", description="Folder holding the downloaded prior models (empty: the source tree's "
-        ".cache/models or $ARAPGS_MODEL_CACHE)", subtype="DIR_PATH")
+        name="Model Cache", description="Folder holding prior models the add-on does not carry (esrgan-medium/, "
+        "esrgan-thick/, realesrgan/); looked in first, then $ARAPGS_MODEL_CACHE, the add-on's own models "
+        "(ESRGAN slim) and a source tree's .cache/models", subtype="DIR_PATH")
     refine_iterations: IntProperty(name="Refine Iterations",
                                    description="Optimisation steps (0: by scene size, as in the paper)",
                                    default=0, min=0, max=100000)

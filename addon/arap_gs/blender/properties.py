@@ -36,6 +36,12 @@ def _set_live(self, value):
     live.set_enabled(self.id_data, bool(value))
 
 
+def _get_refine_progress(self):
+    from .ui_state import REFINE_PROGRESS
+
+    return 100.0 * REFINE_PROGRESS.get(self.id_data.name, (0.0, ""))[0]
+
+
 class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
     """Everything about one splat object: its source, display and edit parameters."""
 
@@ -103,6 +109,11 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
                        "A mode of the session: not saved in the file, not changed by Undo",
                        get=_get_live, set=_set_live)
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")
+    # Read-only and not stored (a getter only): how far a running Refine is. Drawn as a slider it is
+    # the progress bar of Blender versions without UILayout.progress (below 4.0).
+    refine_progress: FloatProperty(name="Refine Progress", description="How far the running Refine of this "
+                                   "splat is", get=_get_refine_progress, subtype="PERCENTAGE", min=0.0, max=100.0,
+                                   precision=0)
 
 
 class ARAPGS_HandleSettings(bpy.types.PropertyGroup):

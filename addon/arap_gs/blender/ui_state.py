@@ -5,6 +5,11 @@
 REFINE_STATES = {}
 
 
+# splat object name -> (fraction done, the job's status line) of a Refine that runs: what the
+# status bar's and the sidebar's progress bars show (blender/refine_progress.py)
+REFINE_PROGRESS = {}
+
+
 def refining(name):
     """Whether a Refine of the splat object ``name`` runs now (its result is written back when it
     ends, so nothing else may change that splat meanwhile)."""

@@ -3,6 +3,7 @@ asks for, the name a format gives, the object name an imported file gets (pure P
 """
 
 import os
+import re
 
 from .settings import FILE_FORMATS
 
@@ -34,14 +35,32 @@ def with_format_ending(filepath, file_format):
     return filepath + FILE_FORMATS[file_format]
 
 
-def splat_name(filepath):
-    """The object name for an imported file: its name without the format's ending (a SOG
-    folder's meta.json is named after the folder)."""
+# A folder of one level's scene in a SOG level-of-detail set: "<level>_<part>" beside lod-meta.json.
+LOD_PART_FOLDER = re.compile(r"^(\d+)_(\d+)$")
+
+
+def splat_name(filepath, lod_level=-1):
+    """The object name for an imported file: its name without the format's ending. A SOG
+    folder's meta.json is named after the folder; a level-of-detail set after the set's folder
+    and the level ("robot LOD 0", the finest for ``lod_level`` -1), and so is one level's part
+    of a set opened by its own meta.json ("robot/2_0/meta.json": "robot LOD 2")."""
     path = os.path.abspath(filepath).rstrip(os.sep)
     base = os.path.basename(path)
-    if base in ("meta.json", "lod-meta.json"):
-        base = os.path.basename(os.path.dirname(path))
+    if base == "lod-meta.json":
+        return f"{_folder_name(os.path.dirname(path))} LOD {max(lod_level, 0)}"
+    if base == "meta.json":
+        folder = os.path.dirname(path)
+        part = LOD_PART_FOLDER.match(os.path.basename(folder))
+        parent = os.path.dirname(folder)
+        if part and os.path.isfile(os.path.join(parent, "lod-meta.json")):
+            level, piece = (int(g) for g in part.groups())
+            return f"{_folder_name(parent)} LOD {level}" + (f" part {piece}" if piece else "")
+        return _folder_name(folder)
     for ending in sorted(FILE_FORMATS.values(), key=len, reverse=True):
         if base.lower().endswith(ending):
             return base[:-len(ending)] or "Splat"
     return os.path.splitext(base)[0] or "Splat"
+
+
+def _folder_name(folder):
+    return os.path.basename(folder) or "Splat"

@@ -1,4 +1,7 @@
-"""Breaking a label's text into lines that fit a width, for any measure of text width."""
+"""Breaking a label's text into lines that fit a width, for any measure of text width, and the
+part of a message that fits Blender's status bar."""
+
+STATUS_CHARS = 96  # what the status bar shows of a report in a 1280-pixel-wide window, with room to spare
 
 
 def fit_lines(text, width, measure):
@@ -31,3 +34,20 @@ def _longest_prefix(text, width, measure):
         else:
             hi = mid - 1
     return max(lo, 1)
+
+
+def status_line(message, limit=STATUS_CHARS):
+    """A message short enough for the status bar: the message itself when it fits, else its first
+    sentence, else its first words; a shortened one says where the whole text is."""
+    if len(message) <= limit:
+        return message
+    more = " (details: Info editor)"
+    first = message.split(". ")[0].rstrip(".")
+    if len(first) + len(more) <= limit:
+        return first + more
+    words = ""
+    for word in message.split(" "):
+        if len(words) + len(word) + 1 + len(more) + 1 > limit:
+            break
+        words = f"{words} {word}" if words else word
+    return (words or message[:limit - len(more) - 1]) + "\u2026" + more

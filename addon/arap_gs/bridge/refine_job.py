@@ -25,7 +25,7 @@ class RefineJob:
         self._cancel = threading.Event()
         self.iteration, self.iterations, self.loss, self.seconds_left = 0, 0, None, None
         self.result, self.report, self.error = None, None, None
-        self.started = None
+        self.started, self.ended = None, None  # time.monotonic() at start() and when the worker ended
         self._thread = threading.Thread(target=self._run, name="arap_gs refine", daemon=True)
 
     def start(self):
@@ -46,6 +46,8 @@ class RefineJob:
             self.result, self.report = refine(*self._args, progress=self._progress, **self._options)
         except Exception as exc:  # handed to the main thread, which reports it
             self.error = exc
+        finally:
+            self.ended = time.monotonic()
 
     def cancel(self):
         self._cancel.set()
@@ -61,6 +63,23 @@ class RefineJob:
     def wait(self, timeout=None):
         self._thread.join(timeout)
         return self.done
+
+    def wall_seconds(self):
+        """Seconds from start() to the end of the worker (or to now while it runs): the time the artist
+        waited. (The report's ``seconds`` hold the engine's stages and their ``total`` side by side, so
+        their sum, which Refine once reported, counted the time about twice.)"""
+        if self.started is None:
+            return 0.0
+        return (self.ended if self.ended is not None else time.monotonic()) - self.started
+
+    def summary(self, name):
+        """The report of a finished job, e.g. "Refined biker in 212.4 s (1,234 Gaussians, 800 iterations)"."""
+        report = self.report or {}
+        trained = report.get("trainable", report.get("moved"))
+        details = [f"{trained:,} Gaussians" if isinstance(trained, int) else None,
+                   f"{self.iterations:,} iterations" if self.iterations else None]
+        details = ", ".join(d for d in details if d)
+        return f"Refined {name} in {self.wall_seconds():.1f} s" + (f" ({details})" if details else "")
 
     def fraction(self):
         return self.iteration / self.iterations if self.iterations else 0.0

@@ -73,16 +73,18 @@ class ARAPGS_OT_add_handle(SplatOperator, bpy.types.Operator):
 
 
 class HandleOperator:
-    """An operator on one handle empty: the one named ``name``, else the active object."""
+    """An operator on one handle empty: the one named ``handle_name``, else the active object."""
 
-    name: StringProperty(name="Handle", description="Name of the handle empty (empty: the active object)")
+    # Not "name": that is Operator.name, which a property of the same name would hide.
+    handle_name: StringProperty(name="Handle", description="Name of the handle empty (empty: the active object)")
 
     def target_handle(self, context):
         """The handle, or None after reporting that there is none."""
-        empty = bpy.data.objects.get(self.name) if self.name else context.active_object
+        empty = bpy.data.objects.get(self.handle_name) if self.handle_name else context.active_object
         if empty is not None and empty.arap_gs_handle.is_handle:
             return empty
-        self.report({"ERROR"}, f"no handle named {self.name!r}" if self.name else "select a handle empty")
+        self.report({"ERROR"}, f"no handle named {self.handle_name!r}" if self.handle_name
+                    else "select a handle empty")
         return None
 
 

@@ -104,8 +104,10 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
         name="Apply Transform",
         description="Bake the object's placement since import (location, rotation, uniform scale) into "
                     "positions, orientations, scales and SH", default=True)
-    layout: EnumProperty(
-        name="Layout", description="Property order of the written file",
+    # Not "layout": an operator property of that name hides Blender's own Operator.layout, and
+    # draw() then gets the string (tests/test_addon_property_names.py checks every name).
+    ply_layout: EnumProperty(
+        name="Layout", description="Property order of the written PLY file",
         items=[("SOURCE", "Source", "The source file's properties, order and comments (same bytes if unedited)"),
                ("STANDARD", "Standard", "The reference 3DGS order, then any extra properties")],
         default="SOURCE")
@@ -139,7 +141,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
         layout.prop(self, "sh_degree")
         chosen = format_of_name(self.filepath) if self.file_format == "auto" else self.file_format
         if chosen in ("ply", None):
-            layout.prop(self, "layout")
+            layout.prop(self, "ply_layout")
             layout.prop(self, "ascii")
         elif chosen == "spz":
             layout.prop(self, "spz_version")
@@ -148,7 +150,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     def execute(self, context):
         try:
             filepath = with_format_ending(self.filepath, self.file_format)
-            settings = ExportSettings(filepath=filepath, apply_transform=self.apply_transform, layout=self.layout,
+            settings = ExportSettings(filepath=filepath, apply_transform=self.apply_transform, layout=self.ply_layout,
                                       ascii=self.ascii, overwrite_source=self.overwrite_source,
                                       file_format=format_of_name(filepath),
                                       sh_degree=-1 if self.sh_degree == "KEEP" else int(self.sh_degree),

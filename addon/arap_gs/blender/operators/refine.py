@@ -1,15 +1,17 @@
 """Refine: the appearance fine-tuning after a deformation, in a worker thread.
 
 invoke() prepares the inputs on the main thread and starts a RefineJob; modal()
-polls it from a window timer (progress bar, status text), Esc cancels (the
-object is left as it was), and on success the refined Gaussians are written
-back as one undo step. execute() (scripts, background mode) runs it to the end.
+polls it from a window timer (a progress bar and the job's status line in the
+status bar and the sidebar: refine_progress.py), Esc cancels (the object is left
+as it was), and on success the refined Gaussians are written back as one undo
+step, reported with the wall time it took. execute() (scripts, background mode)
+runs it to the end.
 """
 
 import bpy
 from bpy.props import EnumProperty, StringProperty
 
-from .. import api
+from .. import api, refine_progress
 from ..selection import active_splat
 from ..ui_state import REFINE_STATES, refining
 from .common import USER_ERRORS, report_failure
@@ -73,6 +75,7 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         wm.progress_begin(0, 1000)
         wm.modal_handler_add(self)
         REFINE_STATES[self._splat_name] = "running"
+        refine_progress.show(context, self._splat_name, 0.0, self._job.status())
         return {"RUNNING_MODAL"}
 
     def modal(self, context, event):
@@ -88,7 +91,8 @@ class ARAPGS_OT_refine(bpy.types.Operator):
         state = self._job.poll()
         if state == "running":
             context.window_manager.progress_update(int(1000 * self._job.fraction()))
-            context.workspace.status_text_set(self._job.status())
+            refine_progress.show(context, self._splat_name, self._job.fraction(), self._job.status())
+            self._redraw_sidebars(context)
             return {"RUNNING_MODAL"}
         self._finish(context)
         REFINE_STATES[self._splat_name] = state
@@ -114,15 +118,24 @@ class ARAPGS_OT_refine(bpy.types.Operator):
             self.report({"ERROR"}, f"{self._splat_name!r} was deleted during the refinement")
             return {"CANCELLED"}
         so.write_refined(splat, self._job.result)
-        self.report({"INFO"}, f"Refined {splat.name} in {sum(self._job.report.get('seconds', {}).values()):.1f} s")
+        self.report({"INFO"}, self._job.summary(splat.name))
         return {"FINISHED"}
+
+    @staticmethod
+    def _redraw_sidebars(context):
+        """The sidebar's bar follows the job (a panel redraws only when something asks it to)."""
+        screen = context.screen
+        for area in (screen.areas if screen is not None else ()):
+            if area.type == "VIEW_3D":
+                for region in area.regions:
+                    if region.type == "UI":
+                        region.tag_redraw()
 
     def _finish(self, context):
         wm = context.window_manager
         wm.event_timer_remove(self._timer)
         wm.progress_end()
-        if context.workspace is not None:  # None while a file is being replaced (cancel)
-            context.workspace.status_text_set(None)
+        refine_progress.hide(context, self._splat_name)
 
 
 CLASSES = (ARAPGS_OT_refine,)
