@@ -167,13 +167,32 @@ class Recipe:
         """The recipe with every field spelled out (rotations as quaternions)."""
 
 
+class Track:
+    """A parsed and validated animation track (see arap_gs.animation)."""
+
+    @property
+    def scene_sha256(self) -> str: ...
+    @property
+    def scene_count(self) -> Optional[int]: ...
+    @property
+    def frames(self) -> list[int]:
+        """Frame numbers in the file's order."""
+    @property
+    def handle_names(self) -> list[str]: ...
+    @property
+    def edit(self) -> Recipe:
+        """The edit: its handles at rest."""
+    def frame_recipe(self, index: int) -> Recipe:
+        """The recipe of frames[index] (the position in the file, not the frame number)."""
+
 class Deformer:
     """The ARAP edit pipeline over a scene (precompute in the constructor; solve and apply reuse it)."""
 
     def __init__(self, scene: Scene, recipe: Recipe,
                  progress: Optional[Callable[[str, float], bool]] = None) -> None: ...
-    def solve(self, handles_json: Optional[str] = None) -> str:
-        """Solves for the recipe's handles (or these); returns the report JSON."""
+    def solve(self, handles_json: Optional[str | Recipe] = None, warm_start: bool = True) -> str:
+        """Solves for the recipe's handles (or these: a JSON array, or a Recipe's handles); returns the
+        report JSON. Without ``warm_start`` the result is a fresh Deformer's, whatever was solved before."""
     def apply(self, out: Scene, part: str = "all") -> None:
         """Writes the deformed scene into ``out``: part 'all', 'pose' or 'positions'."""
     def transform_points(self, points: ArrayLike) -> NDArray[np.float64]:
@@ -224,6 +243,8 @@ def knn(points: ArrayLike, queries: ArrayLike, k: int) -> tuple[NDArray[np.int32
     """(indices (M, k), squared distances (M, k)), ascending; ties list the lower index first."""
 def parse_recipe(recipe_json: str, source: str = "recipe") -> Recipe:
     """Parses and validates a recipe; an error starts with ``source`` and names the key."""
+def parse_track(track_json: str, source: str = "track") -> Track:
+    """Parses and validates a track; an error starts with ``source`` and says which frame and handle."""
 def rotate_sh(coeffs: ArrayLike, R: ArrayLike) -> NDArray[np.float32]: ...
 def transform_scene(scene: Scene, matrix: ArrayLike) -> None: ...
 def load_cameras(path: str, images_dir: str = "", require_images: bool = False,

@@ -94,10 +94,21 @@ class Deformer:
         self._native = core().Deformer(scene, parse_recipe(recipe), progress)
         self.last_solve = None
 
-    def solve(self, handles=None):
-        """Solves for ``handles`` (a list of handle dicts; default the recipe's). Returns the solve's report."""
-        handles_json = None if handles is None else _json_text(list(handles), "handles")
-        self.last_solve = json.loads(self._native.solve(handles_json))
+    def solve(self, handles=None, warm_start=True):
+        """Solves for ``handles`` (a list of handle dicts, or a parsed recipe's handles; default the
+        recipe's). Returns the solve's report.
+
+        With ``warm_start`` a solve for moved handles (same kinds, centres and radii) starts from
+        the last solution, which a live drag wants; its result then depends on what was solved
+        before. ``warm_start=False`` starts as a fresh Deformer does, reusing only the precompute
+        and the factorisation: the result is bit for bit ``deform``'s for these handles, in any
+        order of solves (animation frames; see arap_gs.animation).
+        """
+        if handles is None or isinstance(handles, core().Recipe):
+            native_handles = handles
+        else:
+            native_handles = _json_text(list(handles), "handles")
+        self.last_solve = json.loads(self._native.solve(native_handles, bool(warm_start)))
         return self.last_solve
 
     def apply(self, out, part="all", positions_only=False):

@@ -15,6 +15,7 @@
 #include "deform/recipe.hpp"
 #include "deform/scene_transform.hpp"
 #include "deform/sh_rotation.hpp"
+#include "deform/track.hpp"
 
 namespace arapgs::py_bind {
 
@@ -134,6 +135,26 @@ void bind_recipe(py::module_& m) {
         "Parses and validates a recipe; an error starts with `source` and names the key.");
 }
 
+// A track (deform/track.hpp) is parsed once; each frame's recipe is handed out parsed.
+void bind_track(py::module_& m) {
+  py::class_<EditTrack>(m, "Track", "A parsed and validated animation track (see arap_gs.animation).")
+      .def_property_readonly("scene_sha256", [](const EditTrack& t) { return t.scene_sha256; })
+      .def_property_readonly("scene_count", [](const EditTrack& t) -> py::object {
+        return t.scene_count < 0 ? py::object(py::none()) : py::object(py::int_(t.scene_count));
+      })
+      .def_property_readonly("frames", [](const EditTrack& t) {
+        std::vector<int64_t> frames;
+        for (const TrackFrame& f : t.frames) frames.push_back(f.frame);
+        return frames;
+      }, "frame numbers in the file's order")
+      .def_property_readonly("handle_names", [](const EditTrack& t) { return t.handle_names; })
+      .def_property_readonly("edit", [](const EditTrack& t) { return t.edit; }, "the edit: handles at rest")
+      .def("frame_recipe", [](const EditTrack& t, size_t index) { return frame_recipe(t, index); },
+           py::arg("index"), "The recipe of frames[index] (the position in the file, not the frame number).");
+  m.def("parse_track", &parse_track, py::arg("track_json"), py::arg("source") = "track",
+        "Parses and validates a track; an error starts with `source` and says which frame and handle.");
+}
+
 void bind_deformer(py::module_& m) {
   py::class_<Deformer>(m, "Deformer")
       .def(py::init([](std::shared_ptr<GaussianScene> scene, EditRecipe recipe, py::object progress) {
@@ -143,13 +164,16 @@ void bind_deformer(py::module_& m) {
            }),
            py::arg("scene"), py::arg("recipe"), py::arg("progress") = py::none())
       .def("solve",
-           [](Deformer& d, py::object handles_json) {
+           [](Deformer& d, py::object handles_json, bool warm_start) {
+             // None: the recipe's handles; a Recipe: its handles (a track's frame); else a JSON array.
              std::vector<Handle> hs = handles_json.is_none() ? d.recipe().handles
-                                                             : parse_handles(handles_json.cast<std::string>());
+                                      : py::isinstance<EditRecipe>(handles_json)
+                                          ? handles_json.cast<const EditRecipe&>().handles
+                                          : parse_handles(handles_json.cast<std::string>());
              py::gil_scoped_release release;
-             return d.solve(hs);
+             return d.solve(hs, warm_start);
            },
-           py::arg("handles_json") = py::none())
+           py::arg("handles_json") = py::none(), py::arg("warm_start") = true)
       .def("apply",
            [](Deformer& d, GaussianScene& out, const std::string& part) {
              const ApplyPart p = part == "all"         ? ApplyPart::All
@@ -199,6 +223,7 @@ void bind_deformer(py::module_& m) {
 void bind_deform(py::module_& m) {
   bind_arap_solver(m);
   bind_recipe(m);
+  bind_track(m);
   bind_deformer(m);
   m.def(
       "rotate_sh",

@@ -166,10 +166,10 @@ void Deformer::update_motions() {
   if (affine_fit_) affine_fit_->fit(*solver_, motions_);
 }
 
-std::string Deformer::solve(const std::vector<Handle>& handles) {
+std::string Deformer::solve(const std::vector<Handle>& handles, bool warm_start) {
   Stopwatch t;
   json& r = report_->data;
-  const bool warm = !constraints_.nodes.empty();
+  const bool warm = warm_start && !constraints_.nodes.empty();
   update_constraints(handles);
   check_progress("factorisation", 0);
   const bool refactored = solver_->set_fixed(constraints_.nodes);

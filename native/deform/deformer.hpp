@@ -29,7 +29,12 @@ class Deformer {
   ~Deformer();
 
   // Solves with these handles (default: the recipe's). Returns the JSON report of the solve.
-  std::string solve(const std::vector<Handle>& handles);
+  // With `warm_start`, a solve for moved handles on the same constrained nodes starts from the
+  // last solution (a live drag: fewer iterations to look settled), so its result depends on the
+  // solves before it. Without, it starts as a fresh Deformer does (the recipe's start, identity
+  // rotations for the iterative fit) and only the precompute and the factorisation are reused:
+  // the result is bit for bit a fresh Deformer's, whatever was solved before (animation frames).
+  std::string solve(const std::vector<Handle>& handles, bool warm_start = true);
   std::string solve() { return solve(recipe_.handles); }
 
   // Writes means, rotations, log_scales and f_rest of every Gaussian into `out`
