@@ -390,7 +390,8 @@ def camera_frame_pixels(shot, size):
 def test_solid_and_material_preview_show_the_splats_colours_as_f12_does(tmp_path, addon_zip):
     """Solid shading (Points and Quality displays: the colour overlay) and Material Preview (drawn
     by Gaussian Splat, the sample's engine; then with EEVEE as the scene's engine, Points: the
-    overlay, as EEVEE below 4.2 draws no point cloud, and Quality: EEVEE's shards) beside F12
+    overlay, as EEVEE below 4.2 draws no point cloud, and Quality: EEVEE's shards), and Rendered
+    shading with EEVEE and Points (the overlay; it once showed nothing but the outline) beside F12
     through the same camera: where F12 shows a coloured splat, the view shows colour too (the
     grey display alone fails, none of its pixels being coloured, and so does EEVEE's empty Points
     view), of the same mean within 8 of 255 per channel and a median pixel within 12. (Measured:
@@ -404,7 +405,8 @@ def test_solid_and_material_preview_show_the_splats_colours_as_f12_does(tmp_path
     f12 = read_png(results["f12"])[..., :3].astype(float)
     coloured = f12.max(axis=2) - f12.min(axis=2) > 60  # the splats' skin, blue, yellow, teal, orange
     assert coloured.mean() > 0.05
-    for name in ("solid_points", "solid_quality", "material_engine", "eevee_points", "eevee_quality"):
+    for name in ("solid_points", "solid_quality", "material_engine", "eevee_points", "eevee_quality",
+                 "eevee_rendered_points"):
         view = camera_frame_pixels(results["shots"][name], f12.shape[:2])
         shown = coloured & (view.max(axis=2) - view.min(axis=2) > 40)
         assert shown.sum() > 0.6 * coloured.sum(), (name, shown.sum(), coloured.sum())  # gaps between points
@@ -412,7 +414,8 @@ def test_solid_and_material_preview_show_the_splats_colours_as_f12_does(tmp_path
         assert mean_difference.max() <= 8, (name, mean_difference)
         assert np.median(np.abs(view[shown] - f12[shown]).max(axis=1)) <= 12, name
     drawn = {name: shot["drawn"] for name, shot in results["shots"].items()}
-    assert drawn["solid_points"] == drawn["eevee_points"] == 2, drawn  # the overlay where EEVEE draws no points
+    assert drawn["solid_points"] == drawn["eevee_points"] == drawn["eevee_rendered_points"] == 2, drawn  # the
+    # overlay where EEVEE draws no points: Material Preview and Rendered shading
     assert drawn["material_engine"] == drawn["eevee_quality"] == 0, drawn
     # The cube hides the head: grey where the face was coloured.
     x, y = (int(c) for c in results["occluder_centre"])

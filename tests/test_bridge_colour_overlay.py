@@ -10,15 +10,25 @@ from arap_gs.bridge import display as disp
 def test_the_overlay_draws_in_solid_and_where_eevee_draws_no_points():
     for quality in (False, True):
         assert co.draws_overlay("SOLID", quality)
-        for shading in ("RENDERED", "WIREFRAME"):
-            assert not co.draws_overlay(shading, quality, True, False)
-    # Material Preview: only the Points display, only where EEVEE draws the view and draws no points.
-    assert co.draws_overlay("MATERIAL", False, eevee_material_preview=True, eevee_draws_points=False)
-    assert not co.draws_overlay("MATERIAL", True, eevee_material_preview=True, eevee_draws_points=False)
-    assert not co.draws_overlay("MATERIAL", False, eevee_material_preview=False, eevee_draws_points=False)
-    assert not co.draws_overlay("MATERIAL", False, eevee_material_preview=True, eevee_draws_points=True)
+        assert not co.draws_overlay("WIREFRAME", quality, True, False)
+    # Material Preview and Rendered: only the Points display, only where EEVEE draws the view and
+    # draws no points.
+    for shading in ("MATERIAL", "RENDERED"):
+        assert co.draws_overlay(shading, False, eevee_draws_view=True, eevee_draws_points=False)
+        assert not co.draws_overlay(shading, True, eevee_draws_view=True, eevee_draws_points=False)
+        assert not co.draws_overlay(shading, False, eevee_draws_view=False, eevee_draws_points=False)
+        assert not co.draws_overlay(shading, False, eevee_draws_view=True, eevee_draws_points=True)
     assert [co.eevee_draws_point_clouds(v) for v in ((3, 4, 1), (4, 1, 1), (4, 2, 0), (5, 0, 1))] == \
         [False, False, True, True]
+
+
+def test_which_views_eevee_draws():
+    """Material Preview is EEVEE's unless Gaussian Splat is the engine; Rendered is the engine's own."""
+    for eevee in ("BLENDER_EEVEE", "BLENDER_EEVEE_NEXT"):
+        assert co.eevee_draws("MATERIAL", eevee) and co.eevee_draws("RENDERED", eevee)
+    assert co.eevee_draws("MATERIAL", "CYCLES") and not co.eevee_draws("RENDERED", "CYCLES")
+    assert not co.eevee_draws("MATERIAL", "ARAPGS_SPLAT") and not co.eevee_draws("RENDERED", "ARAPGS_SPLAT")
+    assert not co.eevee_draws("RENDERED", "BLENDER_WORKBENCH") and not co.eevee_draws("SOLID", "BLENDER_EEVEE")
 
 
 def test_the_screen_shows_the_sh_band0_colour_in_either_kind_of_framebuffer():

@@ -143,6 +143,66 @@ def test_dimensions_are_the_box_of_the_gaussians(fresh, data, quality):
     assert (dimensions >= np.ptp(p, axis=0) - 1e-5).all(), dimensions
 
 
+@pytest.mark.parametrize("quality", [False, True])
+def test_the_bounds_geometry_draws_nothing(fresh, data, quality):
+    """What gives a mesh splat its bounds is a face of no area from the box's lowest to its highest
+    corner: no loose vertex (Blender draws those as dots in Object Mode: two selection-coloured dots
+    at the box's corners once showed over the splat), no loose edge, nothing with an area."""
+    obj = import_file(data("playbot/playbot_lod5.ply"))
+    if sd.is_native(obj):
+        pytest.skip("Blender 5.3's own splats: no display geometry")
+    obj.arap_gs.display_quality = quality
+    bpy.context.view_layer.update()
+    mesh = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).data  # the display's mesh part
+    in_edges = {v for e in mesh.edges for v in e.vertices}
+    in_faces = {key for f in mesh.polygons for key in f.edge_keys}
+    assert len(mesh.vertices) > 0 and in_edges == set(range(len(mesh.vertices)))
+    assert all(tuple(sorted(e.vertices)) in in_faces for e in mesh.edges)
+    assert len(mesh.polygons) > 0 and max(f.area for f in mesh.polygons) == 0.0
+    p = sd.positions(obj).astype(np.float64)
+    corners = np.array([tuple(v.co) for v in mesh.vertices])
+    np.testing.assert_allclose(corners.min(axis=0), p.min(axis=0), atol=1e-6)
+    np.testing.assert_allclose(corners.max(axis=0), p.max(axis=0), atol=1e-6)
+
+
+def test_displays_of_files_from_an_older_addon_are_rebuilt(fresh, data):
+    """A file whose display node group is older than the add-on's gets the current one, every splat
+    object keeping its Quality and Splat Size (display_upgrade.py runs this when a file is opened)."""
+    from arap_gs.blender.adapter import display
+
+    obj = import_file(data("playbot/playbot_lod5.ply"))
+    if sd.is_native(obj):
+        pytest.skip("Blender 5.3's own splats: no display")
+    obj.arap_gs.display_quality, obj.arap_gs.splat_size = True, 1.5
+    modifier = obj.modifiers[display.MODIFIER_NAME]
+    modifier.node_group["arapgs_version"] = display.GROUP_VERSION - 1  # as an older add-on left it
+    assert display.upgrade_old_displays() == 1
+    assert modifier.node_group is not None and modifier.node_group["arapgs_version"] == display.GROUP_VERSION
+    assert obj.arap_gs.display_quality and obj.arap_gs.splat_size == 1.5
+    drawn = evaluated_splats(obj)
+    assert len(drawn) == sd.count(obj) and set(drawn) == {("MESH", 12)}
+    assert display.upgrade_old_displays() == 0  # nothing old left
+
+
+def test_import_uses_the_splat_engine_when_nothing_else_renders(fresh, data):
+    """Into a scene of EEVEE (Blender's default) with nothing else to render, an import sets the engine
+    to Gaussian Splat, which draws the splat in Rendered shading and F12 (EEVEE below 4.2 draws no
+    Points display); with other geometry, or with Import's option off, the scene keeps its engine.
+    Blender 5.3's own splats are drawn by EEVEE: the engine stays."""
+    from arap_gs.blender import compat
+
+    scene = bpy.context.scene
+    scene.render.engine = compat.eevee_engine_id()
+    obj = import_file(data("playbot/playbot_lod5.ply"))
+    assert scene.render.engine == (compat.eevee_engine_id() if sd.is_native(obj) else "ARAPGS_SPLAT")
+    scene.render.engine = compat.eevee_engine_id()
+    import_file(data("playbot/playbot_lod5.ply"), splat_engine=False)
+    assert scene.render.engine == compat.eevee_engine_id()
+    bpy.ops.mesh.primitive_cube_add()  # the default cube: Gaussian Splat would leave it out of F12
+    import_file(data("playbot/playbot_lod4.ply"))
+    assert scene.render.engine == compat.eevee_engine_id()
+
+
 def nudge_first_gaussian(obj):
     if sd.is_native(obj):
         obj.data.attributes["position"].data[0].vector.x += 1.0

@@ -10,7 +10,9 @@ the Quality display (the colour overlay draws both), in Material Preview with th
 (Gaussian Splat: its rasterizer draws Material Preview), then with EEVEE as the scene's engine, as
 in any scene not rendered by Gaussian Splat: Material Preview with the Points display (EEVEE below
 4.2 draws no point cloud: the colour overlay draws it) and with the Quality display (EEVEE draws the
-shards' emission material), and F12 (Gaussian Splat again) at the view's camera-frame size.
+shards' emission material), Rendered shading with EEVEE and the Points display (the overlay again:
+it once showed nothing but the selection outline), and F12 (Gaussian Splat again) at the view's
+camera-frame size.
 Then a cube put between the camera and the Figure's head: Solid shading again (the cube must hide
 the colours behind it). Redraw times (``wm.redraw_timer``, a full 3D-view redraw) with the colour
 overlay and without it, in Solid shading with the Points display. ``--count N`` replaces the sample's
@@ -186,7 +188,8 @@ STEPS = [(0.5, prepare), (1.5, shot("solid_points")), (0.1, mode("SOLID", True))
 if not COUNT:
     STEPS += [(0.1, mode("MATERIAL", False)), (5.0, shot("material_engine")), (0.1, engine("BLENDER_EEVEE")),
               (0.1, mode("MATERIAL", False)), (6.0, shot("eevee_points")), (0.1, mode("MATERIAL", True)),
-              (6.0, shot("eevee_quality")), (0.1, engine("ARAPGS_SPLAT")), (0.1, f12), (0.1, add_occluder),
+              (6.0, shot("eevee_quality")), (0.1, mode("RENDERED", False)), (3.0, shot("eevee_rendered_points")),
+              (0.1, engine("ARAPGS_SPLAT")), (0.1, f12), (0.1, add_occluder),
               (1.5, shot("solid_occluded"))]
 STEPS += [(0.5, timings)]
 run_steps(STEPS, RESULTS, OUT)

@@ -12,6 +12,8 @@
     panels.py       the sidebar panel "ARAP-GS" (drawing only); text_fit.py wraps its labels
     view_notices.py text over the 3D view: the Live indicator, why a view cannot be drawn
     colour_overlay.py  the splats' colours in Solid shading (below 5.3)
+    display_upgrade.py  displays of files made by an older add-on rebuilt on opening
+    refine_progress.py  Refine's progress bars (status bar, sidebar)
     live.py         live mode: depsgraph handler, timer, the cached live solvers
     render_engine.py  the render engine "Gaussian Splat" (F12 with the native rasterizer)
 
@@ -21,7 +23,8 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import colour_overlay, live, panels, preferences, properties, render_engine, selection_outline, view_notices
+from . import (colour_overlay, display_upgrade, live, panels, preferences, properties, render_engine,
+               selection_outline, view_notices)
 from .operators import edit, io_ply, refine
 
 CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
@@ -40,9 +43,11 @@ def register():
     view_notices.register()
     selection_outline.register()
     colour_overlay.register()
+    display_upgrade.register()
 
 
 def unregister():
+    display_upgrade.unregister()
     colour_overlay.unregister()
     selection_outline.unregister()
     view_notices.unregister()

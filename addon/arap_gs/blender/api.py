@@ -41,7 +41,7 @@ def import_splats(filepath, settings=None, collection=None, **options):
     Blender's own splat point cloud; below, a mesh with the add-on's display.
 
     ``options`` are :class:`arap_gs.bridge.settings.ImportSettings` fields
-    (axis, quality, drop_nonfinite, standard_view, lod_level). Returns the object.
+    (axis, quality, drop_nonfinite, standard_view, lod_level, splat_engine). Returns the object.
     """
     from ..scene import load_splats
 
@@ -55,8 +55,23 @@ def import_splats(filepath, settings=None, collection=None, **options):
                                  axis=settings.axis, quality=settings.quality)
     if settings.standard_view:
         context.scene.view_settings.view_transform = "Standard"
+    if settings.splat_engine:
+        use_splat_engine_if_alone(context.scene, obj)
     _make_active(context, obj)
     return obj
+
+
+def use_splat_engine_if_alone(scene, obj):
+    """Sets the scene's render engine to Gaussian Splat when it is EEVEE or Workbench and nothing but
+    splats would render (bridge/scene_engine.py says why); returns whether it did."""
+    from ..bridge.scene_engine import engine_after_import, renders_geometry
+
+    others = sum(renders_geometry(o.type, o.hide_render, so.is_splat(o)) for o in scene.objects if o != obj)
+    engine = engine_after_import(scene.render.engine, others, so.is_native(obj))
+    if engine is None:
+        return False
+    scene.render.engine = engine
+    return True
 
 
 # The 3DGS PLY importer's name, kept for scripts written before the other formats.

@@ -1,11 +1,13 @@
-"""The splats' colours in Solid shading (and EEVEE's Material Preview of Points) below Blender 5.3.
+"""The splats' colours in Solid shading (and EEVEE's Material Preview and Rendered views of Points)
+below Blender 5.3.
 
 Solid shading draws a mesh splat's Geometry Nodes display grey, and EEVEE below 4.2 draws no
-point cloud, so Material Preview of the Points display is empty (Quality's shards EEVEE draws in
-their colours; with Gaussian Splat as the scene's engine its rasterizer draws Material Preview).
+point cloud, so its Material Preview and Rendered views of the Points display are empty
+(Quality's shards EEVEE draws in their colours; with Gaussian Splat as the scene's engine its
+rasterizer draws Material Preview and Rendered shading).
 A draw handler of every 3D view (POST_VIEW, depth-tested against the scene) draws each visible
-mesh splat's Gaussians where bridge.colour_overlay.draws_overlay says (Solid shading, and that
-Material Preview) as round discs in their colours, one batch per object, cached until the mesh's
+mesh splat's Gaussians where bridge.colour_overlay.draws_overlay says (Solid shading, and those
+EEVEE views) as round discs in their colours, one batch per object, cached until the mesh's
 geometry changes (a live step writes positions and the depsgraph reports it), and drawn through
 the object's world matrix, so moving the object costs nothing. The rules (where, what colour,
 how big, when stale): bridge/colour_overlay.py. Native splats (5.3+) are drawn by Blender and left
@@ -148,20 +150,15 @@ def object_scale(obj):
     return float(np.cbrt(abs(np.linalg.det(np.array(obj.matrix_world)[:3, :3])))) or 1.0
 
 
-def eevee_material_preview(context):
-    """EEVEE draws Material Preview unless the scene's engine is Gaussian Splat (its rasterizer does)."""
-    from .render_engine import ARAPGS_RenderEngine
-
-    return context.scene.render.engine != ARAPGS_RenderEngine.bl_idname
-
-
 def overlaid(obj, shading_type, eevee_view, eevee_points):
     return rules.draws_overlay(shading_type, bool(so.settings(obj).display_quality), eevee_view, eevee_points)
 
 
 def draw_splats(context, space):
+    from .render_engine import ARAPGS_RenderEngine
+
     region, view = context.region, context.region_data
-    eevee_view = eevee_material_preview(context)
+    eevee_view = rules.eevee_draws(space.shading.type, context.scene.render.engine, ARAPGS_RenderEngine.bl_idname)
     eevee_points = rules.eevee_draws_point_clouds(bpy.app.version)
     objects = [o for o in context.view_layer.objects if drawable(o, space, context.view_layer)
                and overlaid(o, space.shading.type, eevee_view, eevee_points)]
@@ -191,7 +188,7 @@ def _draw():
     space = context.space_data
     if space is None or space.type != "VIEW_3D":
         return
-    if not enabled or space.shading.type not in ("SOLID", "MATERIAL"):
+    if not enabled or space.shading.type not in ("SOLID", "MATERIAL", "RENDERED"):
         STATS["drawn_objects"] = 0
         return
     t0 = time.perf_counter()

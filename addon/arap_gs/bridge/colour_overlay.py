@@ -7,11 +7,12 @@ there as round, depth-tested discs in their colours over that display. This modu
 its rules:
 
 - **where it draws** (:func:`draws_overlay`): in Solid shading, over both displays; in Material
-  Preview over the Points display, when EEVEE draws that view (the scene's engine is not Gaussian
-  Splat, whose own rasterizer draws Material Preview) in a Blender whose EEVEE draws no point cloud
-  (3.x to 4.1: measured in 3.4.1, the Points display is not drawn at all; EEVEE Next, 4.2+, draws
-  point clouds). Quality's shards are drawn by EEVEE in their colours (the display's emission
-  material). Rendered shading is the engine's image, Wireframe is wires;
+  Preview and Rendered shading over the Points display, when EEVEE draws that view (Material
+  Preview: the scene's engine is not Gaussian Splat, whose own rasterizer draws it; Rendered: the
+  scene's engine is EEVEE) in a Blender whose EEVEE draws no point cloud (3.x to 4.1: measured in
+  3.4.1, the Points display is not drawn at all; EEVEE Next, 4.2+, draws point clouds). Quality's
+  shards are drawn by EEVEE in their colours (the display's emission material). Rendered shading
+  of other engines is theirs (Gaussian Splat's image; Cycles renders the points), Wireframe is wires;
 - **what it draws**: the colour is the SH band-0 colour ``0.5 + C0 * f_dc`` clipped to [0, 1]
   (sRGB-encoded, as the rasterizer and F12 have it); the mesh keeps it scene-linear in
   ``arapgs_color`` (bridge.display), and :func:`framebuffer_colour` is what the overlay's shader
@@ -35,16 +36,26 @@ SIGMA_EXTENT = 2.0  # the Quality display's shard: an icosahedron at this many s
 DISC_LIMIT_PX = 64.0  # the largest disc drawn, in pixels (very near or huge Gaussians)
 
 
-def draws_overlay(shading_type, quality=False, eevee_material_preview=False, eevee_draws_points=False):
+def draws_overlay(shading_type, quality=False, eevee_draws_view=False, eevee_draws_points=False):
     """Whether a splat with the Points display (``quality`` False) or the Quality display gets the
-    colour overlay in a 3D view in ``shading_type`` ('SOLID', 'MATERIAL', ...).
+    colour overlay in a 3D view in ``shading_type`` ('SOLID', 'MATERIAL', 'RENDERED', ...).
 
-    ``eevee_material_preview``: EEVEE draws that view's Material Preview (the scene's engine is not
-    Gaussian Splat); ``eevee_draws_points``: that EEVEE draws point clouds (4.2+).
+    ``eevee_draws_view``: EEVEE draws this view in this shading (see :func:`eevee_draws`);
+    ``eevee_draws_points``: that EEVEE draws point clouds (4.2+).
     """
     if shading_type == "SOLID":
         return True
-    return shading_type == "MATERIAL" and not quality and eevee_material_preview and not eevee_draws_points
+    return (shading_type in ("MATERIAL", "RENDERED") and not quality and eevee_draws_view
+            and not eevee_draws_points)
+
+
+def eevee_draws(shading_type, scene_engine, splat_engine="ARAPGS_SPLAT"):
+    """Whether EEVEE draws a view in ``shading_type`` for a scene rendered by ``scene_engine``:
+    Material Preview is EEVEE's unless the engine is Gaussian Splat (which then draws it), Rendered
+    is the scene engine's own."""
+    if shading_type == "MATERIAL":
+        return scene_engine != splat_engine
+    return shading_type == "RENDERED" and scene_engine in ("BLENDER_EEVEE", "BLENDER_EEVEE_NEXT")
 
 
 def eevee_draws_point_clouds(version):

@@ -25,6 +25,7 @@ class ImportSettings:
     drop_nonfinite: bool = False    # drop Gaussians with NaN/Inf instead of failing
     standard_view: bool = True      # set the scene's view transform to Standard (exact 3DGS colours)
     lod_level: int = -1             # SOG level-of-detail sets: the level to read; -1 = the finest
+    splat_engine: bool = True       # set the scene's engine to Gaussian Splat when nothing else renders
 
     def __post_init__(self):
         if self.axis not in AXES:

@@ -5,7 +5,8 @@ shared material, added to each splat object as a modifier.
       -> Mesh to Points, radius = arapgs_radius * Splat Size          ("points": fast)
       -> Instance on Points of an ico sphere, rotation = arapgs_rotation,
          scale = arapgs_scale * Splat Size (not realised)              ("quality")
-      -> Switch on "Quality" -> Group output
+      -> Switch on "Quality", joined with a face of no area across the box of the centres (bounds)
+      -> Group output
 
 The material reads ``arapgs_color`` (linear RGB, alpha = sigmoid(opacity)) from
 the point (GEOMETRY) or the instance (INSTANCER) and fades the sphere edges as
@@ -21,7 +22,7 @@ from .. import compat
 GROUP_NAME = "ARAP-GS Splat Display"
 MATERIAL_NAME = "ARAP-GS Splat"
 MODIFIER_NAME = "ARAP-GS Display"
-GROUP_VERSION = 3  # bump when the node layout changes, to rebuild old groups
+GROUP_VERSION = 4  # bump when the node layout changes, to rebuild old groups
 SIGMA_EXTENT = 2.0  # the quality-mode sphere is drawn at this many standard deviations
 
 
@@ -167,11 +168,13 @@ def build_group_nodes(tree, material):
 
 
 def _bounds_vertices(tree, geometry):
-    """Two loose vertices at opposite corners of the box around the Gaussians' centres. The display's
-    points and instances give the object no bounds of their own in Blender 3.x and 4.x (Dimensions read
-    0 x 0 x 0); loose vertices give it the box and draw nothing in Object Mode. (The Bounding Box node
-    reads the mesh's cached bounds; an Attribute Statistic of the positions, which also sorts them for
-    its median, tripled a 1M-Gaussian live update.)"""
+    """A face of no area spanning the box around the Gaussians' centres (from its lowest to its
+    highest corner). The display's points and instances give the object no bounds of their own in
+    Blender 3.x and 4.x (Dimensions read 0 x 0 x 0); this face gives it the box and draws nothing: no
+    pixel in any shading, no outline, and none of the dots Blender draws at loose vertices in Object
+    Mode (two loose corner vertices once showed as two selection-coloured dots). (The Bounding Box
+    node reads the mesh's cached bounds; an Attribute Statistic of the positions, which also sorts
+    them for its median, tripled a 1M-Gaussian live update.)"""
     nodes, links = tree.nodes, tree.links
     box = nodes.new("GeometryNodeBoundBox")
     links.new(geometry, box.inputs["Geometry"])
@@ -180,11 +183,11 @@ def _bounds_vertices(tree, geometry):
     line.inputs["Count"].default_value = 2
     links.new(box.outputs["Min"], line.inputs["Start Location"])
     links.new(box.outputs["Max"], line.inputs["Offset"])  # the end point, in this mode
-    loose = nodes.new("GeometryNodeDeleteGeometry")
-    loose.domain = "EDGE"
-    loose.mode = "EDGE_FACE"  # the edge goes, its two vertices stay
-    links.new(line.outputs["Mesh"], loose.inputs["Geometry"])
-    return loose.outputs["Geometry"]
+    flat = nodes.new("GeometryNodeExtrudeMesh")
+    flat.mode = "EDGES"
+    flat.inputs["Offset Scale"].default_value = 0.0  # the edge extruded by nothing: a quad of no area
+    links.new(line.outputs["Mesh"], flat.inputs["Mesh"])
+    return flat.outputs["Mesh"]
 
 
 def add_display(obj, quality=False, splat_size=1.0):
@@ -200,6 +203,21 @@ def add_display(obj, quality=False, splat_size=1.0):
     if material.name not in obj.data.materials:
         obj.data.materials.append(material)
     return modifier
+
+
+def upgrade_old_displays():
+    """Rebuilds the display node group and material of a file made by an older add-on (a smaller
+    ``arapgs_version``) and hands the new group to every splat object that used the old one, with
+    its own Quality and Splat Size. Returns how many objects it re-pointed (0: nothing was old)."""
+    old = bpy.data.node_groups.get(GROUP_NAME)
+    if old is None or old.get("arapgs_version") == GROUP_VERSION:
+        return 0
+    users = [obj for obj in bpy.data.objects for m in obj.modifiers
+             if m.type == "NODES" and m.name == MODIFIER_NAME and m.node_group == old]
+    ensure_node_group()  # removes the old group: the users' modifiers lose it until re-pointed below
+    for obj in users:
+        add_display(obj, obj.arap_gs.display_quality, obj.arap_gs.splat_size)
+    return len(users)
 
 
 def set_display(obj, quality, splat_size):

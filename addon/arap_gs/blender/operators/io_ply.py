@@ -9,6 +9,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ...bridge.format_names import format_of_name, with_format_ending
+from ...bridge.property_callbacks import forward
 from ...bridge.settings import IMPORT_PATTERNS, ExportSettings, ImportSettings
 from .. import api
 from ..adapter import splat_object as so
@@ -58,6 +59,11 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
         name="Standard View Transform",
         description="Set the scene's view transform to Standard so that colours show as the splat was trained",
         default=True)
+    splat_engine: BoolProperty(
+        name="Gaussian Splat Engine",
+        description="When the scene's engine is EEVEE or Workbench and nothing but splats would render, set it to "
+                    "Gaussian Splat, which draws the real splat image in Rendered shading and F12 (below "
+                    "Blender 5.3 EEVEE draws no Points display)", default=True)
 
     def invoke(self, context, event):
         from ..preferences import preferences
@@ -70,12 +76,14 @@ class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
     def execute(self, context):
         settings = ImportSettings(filepath=self.filepath, axis=self.axis, quality=self.quality,
                                   drop_nonfinite=self.drop_nonfinite, standard_view=self.standard_view,
-                                  lod_level=self.lod_level)
+                                  lod_level=self.lod_level, splat_engine=self.splat_engine)
+        engine = context.scene.render.engine
         try:
             obj = api.import_ply(settings.filepath, settings)
         except USER_ERRORS as exc:
             return report_failure(self, exc)
-        self.report({"INFO"}, f"Imported {so.count(obj):,} Gaussians as {obj.name!r}")
+        switched = "; render engine set to Gaussian Splat" if context.scene.render.engine != engine else ""
+        self.report({"INFO"}, f"Imported {so.count(obj):,} Gaussians as {obj.name!r}{switched}")
         return {"FINISHED"}
 
 
@@ -94,7 +102,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     filename_ext = ""
     filter_glob: file_filter("*.ply;*.spz;*.sog;*.splat")
     file_format: EnumProperty(name="File Format", description="The format written", items=FORMAT_ITEMS,
-                              default="auto", update=_format_changed)
+                              default="auto", update=forward(__name__, "_format_changed"))
     sh_degree: EnumProperty(name="SH Degree", description="The spherical-harmonic bands written (view-dependent "
                             "colour); fewer bands, smaller file", items=SH_ITEMS, default="KEEP")
     spz_version: EnumProperty(name="SPZ Version", description="Version of the SPZ file",
