@@ -90,7 +90,7 @@ class Track:
             raise ValueError(f"{source}: expected a non-empty dict of frame number -> recipe")
         frames = sorted(recipes)
         first = frames[0]
-        names = [h.get("name") for h in _raw_handles(recipes[first], f"{source}: frame {first}")]
+        names = _handle_names(recipes[first])
         edit = None
         entries = []
         for frame in frames:
@@ -180,19 +180,23 @@ def load_track(path):
     return Track.load(path)
 
 
-def _raw_handles(recipe, where):
+def _handle_names(recipe):
+    """The ``name`` of each handle of a recipe dict (None where it has none; [] for a parsed recipe or a file)."""
     if isinstance(recipe, dict) and isinstance(recipe.get("handles"), list):
-        return [h if isinstance(h, dict) else {} for h in recipe["handles"]]
-    return [{} for _ in recipe_dict(parse_recipe(recipe, where))["handles"]]
+        return [h.get("name") if isinstance(h, dict) else None for h in recipe["handles"]]
+    return []
 
 
 def _first_difference(a, b):
+    """Where two edit parts differ first: a key, or ``handles[i] (keys)``."""
     for key in sorted(set(a) | set(b)):
-        if a.get(key) != b.get(key):
-            if key == "handles" and len(a["handles"]) == len(b["handles"]):
-                i = next(i for i, (x, y) in enumerate(zip(a["handles"], b["handles"])) if x != y)
-                return f"handles[{i}] ({', '.join(k for k in sorted(set(a['handles'][i]) | set(b['handles'][i])) if a['handles'][i].get(k) != b['handles'][i].get(k))})"
+        if a.get(key) == b.get(key):
+            continue
+        if key != "handles" or len(a["handles"]) != len(b["handles"]):
             return key
+        for i, (x, y) in enumerate(zip(a["handles"], b["handles"])):
+            if x != y:
+                return f"handles[{i}] ({', '.join(k for k in sorted(set(x) | set(y)) if x.get(k) != y.get(k))})"
     return "nothing"
 
 
