@@ -32,6 +32,7 @@ PYTEST_SUBSET=(tests/test_fuzz_regressions.py tests/test_ply_io.py tests/test_co
                tests/test_knn.py tests/test_arap_solver.py tests/test_deform.py tests/test_sh_rotation.py
                tests/test_render_forward.py tests/test_render_backward.py tests/test_format_splat.py
                tests/test_format_compressed_ply.py tests/test_format_spz.py tests/test_format_sog.py
+               tests/test_animation_track.py
                --deselect tests/test_camera_json.py::test_transforms_json_sizes_from_images_and_angle)
 
 configure() {  # configure <compiler> <sanitizers> [cmake args...]

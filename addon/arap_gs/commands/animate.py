@@ -38,6 +38,9 @@ def add_parser(sub):
 def run(args):
     from ..animation import Track, animate, bake, select_frames
 
+    if args.bake and (args.overwrite or args.ascii):
+        raise ValueError("--overwrite and --ascii are for -o outputs; a bake redoes exactly the frames that are not "
+                         "complete for this track (free the bake folder to make all again)")
     if args.connect_timeout <= 0:
         raise ValueError(f"--connect-timeout: must be > 0, got {args.connect_timeout:g}")
     if args.report:
