@@ -88,6 +88,10 @@ def test_the_cache_says_what_is_stale(nod, tmp_path):
     recipes[2]["handles"][1]["translate"] = [0.0, 0.1, 0.0]  # one frame's motion changed
     moved = Track.from_recipes(recipes, track.scene_sha256, scene.count)
     assert cache.status(moved) == {"stale": [], "complete": [1, 3], "outdated": [2], "missing": [4, 5, 6]}
+    sha = track.scene_sha256
+    assert cache.holds(1, recipes[1], sha) and not cache.holds(2, recipes[2], sha)  # what playback asks
+    assert cache.holds(2, nod_recipe(2, region=True), sha) and not cache.holds(4, recipes[4], sha)
+    assert not cache.holds(1, recipes[1], "0" * 64)
     for f in FRAMES:
         recipes[f]["handles"][1]["radius"] = 0.3  # the edit changed: every frame is stale
     other_edit = Track.from_recipes(recipes, track.scene_sha256, scene.count)

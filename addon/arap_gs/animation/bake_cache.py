@@ -128,6 +128,13 @@ class BakeCache:
                 outdated.append(frame)
         return {"stale": reasons, "complete": complete, "outdated": outdated, "missing": missing}
 
+    def holds(self, frame, recipe, scene_sha256, engine=ENGINE):
+        """Whether ``frame``'s file holds exactly ``recipe`` (a dict, file or parsed recipe) solved on
+        the rest scene with this hash: playback reads such a frame instead of solving it."""
+        from ..deformation import parse_recipe
+
+        return self.is_complete(frame, frame_key(scene_sha256, parse_recipe(recipe).to_json(), engine))
+
     def is_complete(self, frame, key):
         """Whether ``frame``'s file exists, is whole and holds ``key``."""
         header = self._read_header(frame)

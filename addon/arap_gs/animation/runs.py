@@ -105,8 +105,10 @@ class _Run:
         if check_scene and self.track.scene_count not in (None, self.scene.count):
             raise ValueError(f"{where}: has {self.scene.count} Gaussians, the track's rest scene "
                              f"{self.track.scene_count}")
-        self.frames = sorted(set(self.track.frames if frames is None else
-                                 [self.track.frames[self.track.index(f)] for f in frames]))
+        chosen = self.track.frames if frames is None else list(frames)
+        for frame in chosen:
+            self.track.index(frame)  # ValueError naming the track when it has no such frame
+        self.frames = sorted(set(int(f) for f in chosen))
         if not self.frames:
             raise ValueError(f"{self.track.source}: no frame to make (the frames chosen are none of the track's)")
 
