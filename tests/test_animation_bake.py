@@ -14,7 +14,7 @@ import pytest
 
 import arap_gs
 from animation_scenes import differing_attributes, fresh_deform, nod_recipe, nod_scene, nod_track
-from arap_gs.animation import BakeCache, FrameSolver, Track, animate, bake
+from arap_gs.animation import BakeCache, BakeSession, FrameSolver, Track, animate, bake
 from arap_gs.animation.bake_cache import frame_file_name
 from conftest import ROOT
 
@@ -49,6 +49,20 @@ def test_a_bake_holds_each_frames_moved_rows(nod, tmp_path):
     assert cache.size_bytes() == sum(os.path.getsize(cache.folder + "/" + n) for n in files) == report["bytes"]
     per_frame = 128 + 4 * len(rows) * (3 + 4 + 3 + 45)
     assert os.path.getsize(os.path.join(cache.folder, frame_file_name(3))) == per_frame
+
+
+def test_a_bake_a_frame_at_a_time_is_the_same_bake(nod, tmp_path):
+    scene, track = nod
+    bake(scene, track, tmp_path / "whole", frames=[2, 4])
+    session = BakeSession(scene, track, tmp_path / "whole")
+    assert session.todo == [1, 3, 5, 6]
+    for frame in (6, 1):
+        session.bake_frame(frame)
+    assert session.todo == [3, 5]
+    bake(scene, track, tmp_path / "reference", frames=[1, 6])
+    for frame in (1, 6):
+        name = frame_file_name(frame)
+        assert (tmp_path / "whole" / name).read_bytes() == (tmp_path / "reference" / name).read_bytes()
 
 
 def test_a_bake_of_the_whole_scene(tmp_path):

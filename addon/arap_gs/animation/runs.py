@@ -72,6 +72,34 @@ def bake(scene, track, folder, frames=None, scheduler=None, progress=None, cance
     return report
 
 
+class BakeSession:
+    """A bake made one frame at a time, for a caller that keeps its own loop (the add-on's modal
+    Bake operator, a render job baking the frame it needs): the cache is prepared and the edit
+    precomputed once, then :meth:`bake_frame` makes any frame, exactly as :func:`bake` does
+    (the same FrameWorker). ``todo`` lists the frames not yet complete for the track.
+    """
+
+    def __init__(self, scene, track, folder, check_scene=True, progress=None):
+        self._run = _Run(scene, track, None, check_scene, None, None)
+        self.track = self._run.track
+        self.cache = BakeCache(folder)
+        self.cache.prepare(self.track, self._run.scene.count, self._run.scene.sh_degree)
+        self._job = FrameJob(BAKE, self._run.scene_path, self._run.sha256, self.track.edit_json, self.cache.folder)
+        self._worker = FrameWorker(self._job, self._run.scene, progress)
+
+    @property
+    def todo(self):
+        return [f for f in self._run.frames if not self.cache.is_complete(f, self._key(f))]
+
+    def bake_frame(self, frame):
+        """Solves and writes ``frame`` (atomically); returns what was done (frame, path, solve_s, write_s)."""
+        self.track.index(frame)
+        return self._worker.run(self._job, int(frame), self.track.recipe_json(frame))
+
+    def _key(self, frame):
+        return frame_key(self._run.sha256, self.track.recipe_json(frame))
+
+
 def select_frames(track_frames, start=None, end=None, step=1):
     """The track's frames from ``start`` to ``end`` (inclusive; None: no bound) every ``step`` frames
     counted from ``start`` (or from the first frame), ascending."""
