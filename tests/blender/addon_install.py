@@ -59,19 +59,16 @@ def enable_from(folder):
 
 def finish(module, status):
     """Disables the add-on (its unregister runs; a failure there makes status 1) and ends the
-    process with status. In the bpy module the process ends without C++ static destructors
-    (os._exit): Blender 4.2's module crashes in them at exit once a property with an update
-    callback was registered, even after it was unregistered; 4.5 and later do not."""
+    process with status through sys.exit, so that Blender and the bpy module shut down as they do
+    for a user's script: a crash at exit (Blender 4.2's bpy module crashed there while a property
+    callback kept ``bpy`` alive: bridge/callback_forwarding.py) shows in the exit status."""
     import addon_utils
-    import bpy
 
     try:
         addon_utils.disable(module.__name__, default_set=False, handle_error=None)
     except Exception as exc:  # noqa: BLE001 - reported through the exit status
         print(f"disabling the add-on {module.__name__} failed: {exc!r}", flush=True)
         status = status or 1
-    if getattr(bpy.app, "module", not bpy.app.binary_path):
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(status)
+    sys.stdout.flush()
+    sys.stderr.flush()
     sys.exit(status)

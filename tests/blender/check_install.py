@@ -29,3 +29,22 @@ def test_optional_capabilities_are_available_where_their_libraries_are(addon):
     capabilities = importlib.import_module(addon.__name__ + ".capabilities")
     assert capabilities.problems() == {}
     assert capabilities.module_file("_core") == addon.native.core().__file__
+
+
+def test_every_property_callback_reaches_its_function_by_name(addon):
+    """Blender holds property callbacks from C; one whose module imports bpy kept the bpy module
+    alive through Python's shutdown and crashed Blender 4.2 at exit. Every callback of every
+    registered class must be a bridge.callback_forwarding.forward (a list of items is not a callback)."""
+    import importlib
+
+    blender = importlib.import_module(addon.__name__ + ".blender")
+    found = []
+    for cls in blender.CLASSES:
+        for name, deferred in getattr(cls, "__annotations__", {}).items():
+            keywords = getattr(deferred, "keywords", {})
+            for key in ("update", "get", "set", "items", "poll"):
+                value = keywords.get(key)
+                if callable(value):
+                    found.append((cls.__name__, name, key))
+                    assert getattr(value, "target", None), f"{cls.__name__}.{name} {key}= is not forwarded"
+    assert len(found) >= 10, found  # the edit parameters, the display, live and the export format

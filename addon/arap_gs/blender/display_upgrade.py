@@ -5,6 +5,7 @@ add-on is enabled (a file opened before it was), so an old .blend shows what the
 import bpy
 from bpy.app.handlers import persistent
 
+from ..bridge.callback_forwarding import forward
 from .adapter import display
 
 
@@ -18,15 +19,20 @@ def _after_enable():
     return None  # once
 
 
+# Persistent: a file load drops a timer that is not, and Blender 4.2 then never released the
+# function it held; and held by name (bridge/callback_forwarding.py) either way.
+_AFTER_ENABLE = forward(__name__, "_after_enable", 0)
+
+
 def register():
     if on_load_post not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(on_load_post)
     # Data cannot be changed while add-ons register at Blender's start: a moment later.
-    bpy.app.timers.register(_after_enable, first_interval=0.0)
+    bpy.app.timers.register(_AFTER_ENABLE, first_interval=0.0, persistent=True)
 
 
 def unregister():
     if on_load_post in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(on_load_post)
-    if bpy.app.timers.is_registered(_after_enable):
-        bpy.app.timers.unregister(_after_enable)
+    if bpy.app.timers.is_registered(_AFTER_ENABLE):
+        bpy.app.timers.unregister(_AFTER_ENABLE)

@@ -26,6 +26,7 @@ from collections import deque
 import bpy
 from bpy.app.handlers import persistent
 
+from ..bridge.callback_forwarding import forward
 from ..bridge.live_release import ReleaseClock
 from . import ui_state
 from .adapter import edit
@@ -392,13 +393,17 @@ def on_load_post(*_args):
     ui_state.LIVE_STATUS.clear()
 
 
+# What Blender holds: the timer by name (bridge/callback_forwarding.py).
+_TIMER = forward(__name__, "_timer", 0)
+
+
 def register():
     if on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.append(on_depsgraph_update)
     if on_load_post not in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.append(on_load_post)
-    if not bpy.app.timers.is_registered(_timer):
-        bpy.app.timers.register(_timer, first_interval=0.1, persistent=True)
+    if not bpy.app.timers.is_registered(_TIMER):
+        bpy.app.timers.register(_TIMER, first_interval=0.1, persistent=True)
 
 
 def unregister():
@@ -406,6 +411,6 @@ def unregister():
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
     if on_load_post in bpy.app.handlers.load_post:
         bpy.app.handlers.load_post.remove(on_load_post)
-    if bpy.app.timers.is_registered(_timer):
-        bpy.app.timers.unregister(_timer)
+    if bpy.app.timers.is_registered(_TIMER):
+        bpy.app.timers.unregister(_TIMER)
     on_load_post()

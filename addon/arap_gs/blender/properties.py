@@ -1,12 +1,14 @@
 """Properties stored in the .blend: the edit of a splat object and the role of a
 handle empty (the add-on preferences are in preferences.py). Every property has a
-name and a description; update callbacks only forward to the adapter and live mode.
+name and a description; update callbacks only forward to the adapter and live mode,
+and Blender holds each one through bridge.callback_forwarding.forward (by name: see there).
 """
 
 import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty,
                        PointerProperty, StringProperty)
 
+from ..bridge.callback_forwarding import forward
 from .adapter import display
 
 
@@ -64,39 +66,39 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
     display_quality: BoolProperty(
         name="Quality Display",
         description="Draw each Gaussian as a scaled, rotated ellipsoid (slower) instead of a round point",
-        default=False, update=_display_changed)
+        default=False, update=forward(__name__, "_display_changed"))
     splat_size: FloatProperty(name="Splat Size", description="Display size factor of every Gaussian",
-                              default=1.0, min=0.01, soft_max=4.0, update=_display_changed)
+                              default=1.0, min=0.01, soft_max=4.0, update=forward(__name__, "_display_changed"))
 
     nodes: IntProperty(name="Nodes", description="Number of deformation nodes sampled from the Gaussians",
-                       default=16384, min=4, soft_max=65536, update=_edit_changed)
+                       default=16384, min=4, soft_max=65536, update=forward(__name__, "_edit_changed"))
     k: IntProperty(name="Graph Neighbours", description="Neighbours of each node in the ARAP graph",
-                   default=32, min=2, max=128, update=_edit_changed)
+                   default=32, min=2, max=128, update=forward(__name__, "_edit_changed"))
     k_interp: IntProperty(name="Skinning Neighbours",
                           description="Nodes that move each Gaussian (interpolation neighbours)",
-                          default=8, min=1, max=64, update=_edit_changed)
+                          default=8, min=1, max=64, update=forward(__name__, "_edit_changed"))
     iterations: IntProperty(name="Iterations", description="ARAP local/global iterations per solve",
-                            default=16, min=1, max=500, update=_edit_changed)
+                            default=16, min=1, max=500, update=forward(__name__, "_edit_changed"))
     seed: IntProperty(name="Seed", description="Seed of the node sampling (same seed, same nodes)",
-                      default=0, min=0, update=_edit_changed)
+                      default=0, min=0, update=forward(__name__, "_edit_changed"))
     weights: EnumProperty(
         name="Edge Weights", description="Weights of the ARAP graph's edges",
         items=[("gaussian", "Gaussian", "Edges weighted by a Gaussian of their rest length"),
                ("uniform", "Uniform", "Every edge counts the same")],
-        default="gaussian", update=_edit_changed)
+        default="gaussian", update=forward(__name__, "_edit_changed"))
     interpolation: EnumProperty(
         name="Interpolation", description="How the nodes' motion is carried to every Gaussian",
         items=[("rigid", "Rigid", "Blended rigid node motions: Gaussians rotate, sizes are kept"),
                ("affine", "Affine", "Blended node affine motions: Gaussians stretch with the edit "
                                     "(for stretches; Rigid keeps bends and twists sharper)"),
                ("paper", "Paper", "The ARAP-GS paper's softmax blend of node motions")],
-        default="rigid", update=_edit_changed)
+        default="rigid", update=forward(__name__, "_edit_changed"))
     use_region: BoolProperty(name="Limit to Region",
-                             description="Deform only the Gaussians inside a box (local frame)", default=False, update=_edit_changed)
+                             description="Deform only the Gaussians inside a box (local frame)", default=False, update=forward(__name__, "_edit_changed"))
     region_min: FloatVectorProperty(name="Region Min", description="Box corner, in the splat's local frame",
-                                    size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ", update=_edit_changed)
+                                    size=3, default=(-1.0, -1.0, -1.0), subtype="XYZ", update=forward(__name__, "_edit_changed"))
     region_max: FloatVectorProperty(name="Region Max", description="Box corner, in the splat's local frame",
-                                    size=3, default=(1.0, 1.0, 1.0), subtype="XYZ", update=_edit_changed)
+                                    size=3, default=(1.0, 1.0, 1.0), subtype="XYZ", update=forward(__name__, "_edit_changed"))
     rest_mesh: PointerProperty(
         name="Rest State", description="Mesh holding the Gaussians as imported, while an edit exists",
         type=bpy.types.Mesh)
@@ -107,12 +109,12 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
     # Stored by live mode, not in the .blend: Undo and Redo keep it as it is.
     live: BoolProperty(name="Live", description="Re-solve while a handle moves (uses the stored factorisation). "
                        "A mode of the session: not saved in the file, not changed by Undo",
-                       get=_get_live, set=_set_live)
+                       get=forward(__name__, "_get_live", 1), set=forward(__name__, "_set_live"))
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")
     # Read-only and not stored (a getter only): how far a running Refine is. Drawn as a slider it is
     # the progress bar of Blender versions without UILayout.progress (below 4.0).
     refine_progress: FloatProperty(name="Refine Progress", description="How far the running Refine of this "
-                                   "splat is", get=_get_refine_progress, subtype="PERCENTAGE", min=0.0, max=100.0,
+                                   "splat is", get=forward(__name__, "_get_refine_progress", 1), subtype="PERCENTAGE", min=0.0, max=100.0,
                                    precision=0)
 
 

@@ -9,7 +9,7 @@ from bpy.props import BoolProperty, EnumProperty, IntProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
 from ...bridge.format_names import format_of_name, with_format_ending
-from ...bridge.property_callbacks import forward
+from ...bridge.callback_forwarding import forward
 from ...bridge.settings import IMPORT_PATTERNS, ExportSettings, ImportSettings
 from .. import api
 from ..adapter import splat_object as so
