@@ -8,16 +8,28 @@ camera JSON files to a few entries, as the real files start), from the ESRGAN
 model.json and Real-ESRGAN .param files in MODEL_CACHE when they are there, and small generated ones that
 reach the branches the real files do not (ASCII and big-endian PLY, lists, tracks
 and 2D points, binary COLMAP, each recipe key, the splat formats' magic bytes).
+Seeds also carry the hostile structures random mutation does not build (docs/robustness.md):
+JSON nested past the engine's limit and just inside it, constant lossless WebP images that
+declare millions of texels in a few bytes, SPZ v4 zstd streams of one repeated byte, LOD sets
+that name one file twice, bytes that are not UTF-8 in names and keys, a .splat whose first
+bytes spell a magic. Real SOG and SPZ v4 files come from the engine's own writers when the
+engine is built (addon/arap_gs); without it those seeds are left out.
 Nothing here goes into the repository: the seeds are made again on every run.
 """
 
+import functools
 import gzip
+import io
 import json
 import pathlib
 import struct
 import sys
+import tempfile
 import zipfile
-import io
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+from splat_files import constant_sog_images, constant_webp, sog_meta  # noqa: E402  (the tests' VP8L writer)
 
 SEPARATOR = b"\n%%arapgs-next-file%%\n"  # fuzz/fuzz_harness.hpp kFileSeparator
 SCENE_NAME_BYTE = {"ply": 0, "splat": 1, "spz": 2, "sog": 3, "compressed.ply": 4}  # fuzz_scene_file.cpp
@@ -123,6 +135,129 @@ def scene_seeds(data_dir):
         z.writestr("meta.json", json.dumps(meta))
         z.writestr("means_l.webp", b"RIFF\x1a\x00\x00\x00WEBPVP8L\x0d\x00\x00\x00\x2f\x01\x00\x00\x00")
     seeds["meta.sog"] = bytes([SCENE_NAME_BYTE["sog"]]) + buffer.getvalue()
+    sog = bytes([SCENE_NAME_BYTE["sog"]])
+    seeds["constant.sog"] = sog + zip_of({"meta.json": json.dumps(sog_meta(16)), **constant_sog_images(4, 4)})
+    seeds["bomb.sog"] = sog + zip_of({"meta.json": json.dumps(sog_meta(30_030_400)),
+                                      **{n: constant_webp(5480, 5480, (1, 2, 3, 252)) for n in constant_sog_images(4, 4)}})
+    seeds["deep-version.sog"] = sog + zip_of({"meta.json": json.dumps(sog_meta(16)).replace(
+        '"version": 2', '"version": ' + "[" * 300 + "]" * 300), **constant_sog_images(4, 4)})
+    seeds["not-utf8-entry.sog"] = sog + zip_of({"meta.json": json.dumps(sog_meta(16)), **constant_sog_images(4, 4)},
+                                               rename={"sh0.webp": b"sh0\xff.webp"})
+    seeds["v4-real.spz"] = bytes([SCENE_NAME_BYTE["spz"]]) + spz_v4(5, 1, fill=None)
+    seeds["v4-bomb.spz"] = bytes([SCENE_NAME_BYTE["spz"]]) + spz_v4(2_000_000, 3, fill=0)
+    seeds["magic-gzip.splat"] = bytes([SCENE_NAME_BYTE["splat"]]) + b"\x1f\x8b\x08\x00" + seeds["four.splat"][5:]
+    seeds["magic-ngsp.splat"] = bytes([SCENE_NAME_BYTE["splat"]]) + b"NGSP" + seeds["four.splat"][5:]
+    seeds.update(engine_scene_seeds())
+    return seeds
+
+
+def zip_of(files, rename=None):
+    """A stored zip of {name: bytes or str}; ``rename`` swaps names for raw bytes (not UTF-8) afterwards."""
+    buffer = io.BytesIO()
+    placeholders = {}
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_STORED) as z:
+        for name, data in files.items():
+            if rename and name in rename:
+                placeholder = "X" * len(rename[name])
+                placeholders[placeholder.encode()] = rename[name]
+                name = placeholder
+            z.writestr(name, data)
+    out = buffer.getvalue()
+    for placeholder, raw in placeholders.items():
+        out = out.replace(placeholder, raw)
+    return out
+
+
+def spz_v4(count, degree, fill):
+    """SPZ v4 with real zstd streams: of one repeated byte (``fill``), or varied bytes (``fill=None``)."""
+    import zstandard
+
+    sizes = [s for s in (9, 1, 3, 3, 4, 3 * ((degree + 1) ** 2 - 1)) if s * count]
+    raw = [bytes([fill]) * (count * s) if fill is not None else bytes((31 * i + s) % 256 for i in range(count * s))
+           for s in sizes]
+    streams = [zstandard.ZstdCompressor(level=19).compress(r) for r in raw]
+    header = struct.pack("<IIIBBBBI", 0x5053474E, 4, count, degree, 12, 0, len(streams), 32) + bytes(12)
+    toc = b"".join(struct.pack("<QQ", len(c), len(r)) for c, r in zip(streams, raw))
+    return header + toc + b"".join(streams)
+
+
+@functools.lru_cache(maxsize=None)
+def engine_scene_files():
+    """{name: bytes} of small real SOG (zip and folder files) and SPZ files from the engine's writers,
+    or {} when the engine is not built."""
+    try:
+        sys.path.insert(0, str(ROOT / "addon"))
+        import arap_gs
+        from arap_gs import samples
+        arap_gs.load_splats  # noqa: B018  (loads the engine)
+    except Exception as exc:  # noqa: BLE001
+        print(f"fuzz_seeds: engine not available ({exc}); real SOG and SPZ seeds left out", file=sys.stderr)
+        return {}
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = pathlib.Path(tmp)
+        for degree in (0, 1):
+            scene = samples.head_on_neck(24, sh_degree=degree)
+            arap_gs.save_splats(scene, tmp / f"s{degree}.sog")
+            arap_gs.save_splats(scene, tmp / f"s{degree}.spz")
+            folder = tmp / f"folder{degree}"
+            folder.mkdir()
+            arap_gs.save_splats(scene, folder / "meta.json")
+            out[f"s{degree}.sog"] = (tmp / f"s{degree}.sog").read_bytes()
+            out[f"s{degree}.spz"] = (tmp / f"s{degree}.spz").read_bytes()
+            out[f"folder{degree}"] = {p.name: p.read_bytes() for p in folder.iterdir()}
+    return out
+
+
+def engine_scene_seeds():
+    files = engine_scene_files()
+    return {name: bytes([SCENE_NAME_BYTE[name.rsplit(".", 1)[1]]]) + data for name, data in files.items()
+            if not name.startswith("folder")}
+
+
+SOG_SCENE_FILES = ["meta.json", "means_l.webp", "means_u.webp", "scales.webp", "quats.webp", "sh0.webp",
+                   "shN_centroids.webp", "shN_labels.webp"]  # fuzz/fuzz_sog_files.cpp
+
+
+def sog_files_seeds():
+    """fuzz_sog_files: byte 0 even = a scene folder (meta.json + images), odd = a LOD set."""
+    def folder(files):
+        parts = [files.get(name, b"") for name in SOG_SCENE_FILES]
+        while parts and not parts[-1]:
+            parts.pop()
+        return b"\0" + SEPARATOR.join(p.encode() if isinstance(p, str) else p for p in parts)
+
+    def lod(meta, zips=(), folder_files=None):
+        parts = [json.dumps(meta).encode() if not isinstance(meta, bytes) else meta, *zips]
+        if folder_files:
+            parts += [b""] * (4 - len(parts)) + [folder_files.get(n, b"") for n in SOG_SCENE_FILES[:6]]
+        return b"\1" + SEPARATOR.join(p.encode() if isinstance(p, str) else p for p in parts)
+
+    constant = {"meta.json": json.dumps(sog_meta(16)), **constant_sog_images(4, 4)}
+    small_zip = zip_of(constant)
+    seeds = {"constant-folder": folder(constant),
+             "bomb-folder": folder({"meta.json": json.dumps(sog_meta(30_030_400)),
+                                    **{n: constant_webp(5480, 5480, (1, 2, 3, 252)) for n in constant_sog_images(4, 4)}}),
+             "deep-meta-folder": folder({**constant, "meta.json": "[" * 300 + "]" * 300}),
+             "not-utf8-meta-folder": folder({**constant, "meta.json": b'{"version": 2, "\xff\xfe": 1}'})}
+    tree = {"children": [{"lods": {"0": {"file": 0}}}, {"lods": {"0": {"file": 1}, "1": {"file": 2}}}]}
+    seeds["lod-two-levels"] = lod({"version": 1, "lodLevels": 2, "filenames": ["0.sog", "1.sog", "2.sog"],
+                                   "tree": tree}, [small_zip, small_zip, small_zip])
+    seeds["lod-folder"] = lod({"version": 1, "lodLevels": 1, "filenames": ["0.sog", "3/meta.json"],
+                               "tree": {"children": [{"lods": {"0": {"file": 0}}}, {"lods": {"0": {"file": 1}}}]}},
+                              [small_zip], constant)
+    seeds["lod-same-file-twice"] = lod({"version": 1, "lodLevels": 1, "filenames": ["0.sog", "./0.sog"],
+                                        "tree": {"children": [{"lods": {"0": {"file": 0}}},
+                                                              {"lods": {"0": {"file": 1}}}]}}, [small_zip])
+    seeds["lod-deep-tree"] = lod(('{"version": 1, "lodLevels": 1, "filenames": ["0.sog"], "tree": '
+                                  + '{"children": [' * 200 + '{"lods": {"0": {"file": 0}}}' + "]}" * 200 + "}").encode(),
+                                 [small_zip])
+    files = engine_scene_files()
+    for degree in (0, 1):
+        if f"folder{degree}" in files:
+            seeds[f"engine-folder{degree}"] = folder(files[f"folder{degree}"])
+            seeds[f"engine-lod{degree}"] = lod({"version": 1, "lodLevels": 1, "filenames": ["0.sog"],
+                                                "tree": {"lods": {"0": {"file": 0}}}}, [files[f"s{degree}.sog"]])
     return seeds
 
 
@@ -137,7 +272,10 @@ def recipe_seeds():
                         {"kind": "anchor", "center": [0, 1, 0], "radius": 0.3, "name": "base"}]}
     return {"full.json": json.dumps(full, indent=1).encode(), "empty.json": b"{}",
             "handles_only.json": json.dumps({"handles": full["handles"][:1]}).encode(),
-            "region_null.json": b'{"region": null, "interpolation": "affine", "weights": "gaussian"}'}
+            "region_null.json": b'{"region": null, "interpolation": "affine", "weights": "gaussian"}',
+            "deep.json": b'{"handles": ' + b"[" * 300 + b"]" * 300 + b"}",
+            "near-limit.json": b'{"region": ' + b'{"a": ' * 250 + b"1" + b"}" * 250 + b"}",
+            "not-utf8-key.json": b'{"nodes\xff": 1}'}
 
 
 def colmap_text_seeds(data_dir):
@@ -185,6 +323,7 @@ def camera_json_seeds(data_dir):
     seeds["nerfstudio.json"] = b"\0" + json.dumps({"camera_model": "OPENCV", "fl_x": 50, "fl_y": 51, "cx": 40,
                                                     "cy": 30, "w": 80, "h": 60, "k1": 0.01, "k2": 0, "p1": 0,
                                                     "p2": 0.001, "frames": [{**frame, "fl_x": 49}]}).encode()
+    seeds["deep.json"] = b"\0" + b'{"frames": ' + b"[" * 300 + b"]" * 300 + b"}"
     seeds["gs_cameras.json"] = b"\1" + json.dumps([{"id": 0, "img_name": "0001", "width": 80, "height": 60,
                                                      "position": [0, 0, -4],
                                                      "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
@@ -259,6 +398,7 @@ def main():
     ply = ply_seeds(data_dir)
     corpora = {
         "fuzz_ply_header": ply, "fuzz_ply": ply, "fuzz_scene_file": scene_seeds(data_dir),
+        "fuzz_sog_files": sog_files_seeds(),
         "fuzz_recipe": recipe_seeds(), "fuzz_colmap_text": colmap_text_seeds(data_dir),
         "fuzz_colmap_binary": colmap_binary_seeds(), "fuzz_camera_json": camera_json_seeds(data_dir),
         "fuzz_keras_model": keras_seeds(model_cache), "fuzz_ncnn_model": ncnn_seeds(model_cache),

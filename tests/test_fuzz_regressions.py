@@ -71,10 +71,25 @@ def _camera_json(tmp, data):
     return path, [lambda: arap_gs.load_cameras(path)]
 
 
+SOG_SCENE_FILES = ["meta.json", "means_l.webp", "means_u.webp", "scales.webp", "quats.webp", "sh0.webp",
+                   "shN_centroids.webp", "shN_labels.webp"]  # fuzz_sog_files.cpp
+SOG_LOD_FILES = ["lod-meta.json", "0.sog", "1.sog", "2.sog", "3/meta.json", "3/means_l.webp", "3/means_u.webp",
+                 "3/scales.webp", "3/quats.webp", "3/sh0.webp"]
+
+
+def _sog_files(tmp, data):
+    lod = data[0] & 1
+    (tmp / "3").mkdir()
+    write_parts(tmp, SOG_LOD_FILES if lod else SOG_SCENE_FILES, data[1:])
+    path = tmp / "lod-meta.json" if lod else tmp
+    return tmp, [lambda: arap_gs.load_splats(path)]
+
+
 READERS = {
     "fuzz_ply_header": _ply,
     "fuzz_ply": _ply,
     "fuzz_scene_file": _scene_file,
+    "fuzz_sog_files": _sog_files,
     "fuzz_recipe": _recipe,
     "fuzz_colmap_text": _colmap("txt"),
     "fuzz_colmap_binary": _colmap("bin"),
