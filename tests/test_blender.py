@@ -265,6 +265,12 @@ def test_two_refinements_at_once_both_work_and_edits_of_a_refining_splat_are_ref
         assert results["concurrent"][name] == results["alone"][name], name
 
 
+def orangeish(rgb):
+    """Pixels of an orange hue, dimmed ones too (the outline's speckle between a splat's points)."""
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    return (r > 100) & (r - b > 60) & (r - g > 30)
+
+
 def selection_orange(image):
     """Pixels in Blender's default selection oranges (outline and the engine's bounding box)."""
     rgb = image[..., :3].astype(int)
@@ -276,9 +282,12 @@ def test_rendered_shading_shows_the_selected_splat_with_a_box_not_an_outline_ove
     """Blender outlines a selected splat along every shard of its display, an orange mesh over the
     engine's image in Rendered shading. There the view's outline is switched off and the splat's
     bounding box drawn instead; Solid shading gets the outline back; an artist who switches it on
-    in Rendered shading keeps it."""
+    in Rendered shading keeps it. The same in Material Preview with EEVEE, where the outline was an
+    orange speckle between the points. Overlays behind the splat (the floor grid) are hidden by it."""
+    import numpy as np
+
     results = window_results(tmp_path, addon_zip, "window_selection_outline.py", tmp_path / "outline", timeout=240)
-    assert results["steps"][-1] == "artist_choice_kept"
+    assert results["steps"][-1] == "material_outline_shot"
     assert results["outline_at_start"] is True
     assert results["outline_in_rendered"] is False
     assert results["outline_in_solid"] is True
@@ -289,6 +298,28 @@ def test_rendered_shading_shows_the_selected_splat_with_a_box_not_an_outline_ove
     outlined = selection_orange(read_png(results["rendered_outline_on"])[800 - (y + h):800 - y, x:x + w]).sum()
     assert boxed > 500  # the box's twelve edges are drawn (the Bar's orange stripe counts in both)
     assert outlined > 3 * boxed and outlined - boxed > 15000, (outlined, boxed)  # the outline covered the splat
+
+    # Material Preview with EEVEE (Points display): the outline off, the box drawn; the artist's outline
+    # would speckle the splat's gaps with orange
+    assert results["outline_in_material"] is False and results["outline_in_material_after_artist"] is True
+    boxed = read_png(results["material_selected"])[800 - (y + h):800 - y, x:x + w, :3].astype(int)
+    outlined = read_png(results["material_outline_on"])[800 - (y + h):800 - y, x:x + w, :3].astype(int)
+    box_only, speckle = (orangeish(boxed) & ~orangeish(outlined)).sum(), (orangeish(outlined) & ~orangeish(boxed)).sum()
+    assert box_only > 500 and speckle > 2 * box_only, (box_only, speckle)
+
+    # The floor grid seen behind the splat (Rendered, Points display, nothing selected): drawn around the
+    # splat but not over it, the engine writing the splat's depth (without it: 453 pixels of grid lines
+    # over the body, measured)
+    on = read_png(results["grid_on"])[800 - (y + h):800 - y, x:x + w, :3].astype(int)
+    off = read_png(results["grid_off"])[800 - (y + h):800 - y, x:x + w, :3].astype(int)
+    splat = (off.max(axis=2) - off.min(axis=2)) > 80
+    inner = splat.copy()  # away from the splat's soft edge, where the grid rightly shows through
+    for dy in (-3, 0, 3):
+        for dx in (-3, 0, 3):
+            inner &= np.roll(np.roll(splat, dy, 0), dx, 1)
+    overlay = np.abs(on - off).max(axis=2) > 40
+    assert inner.sum() > 20000 and (overlay & ~splat).sum() > 1000  # the splat is there, and so is the grid
+    assert (overlay & inner).sum() <= 10, (overlay & inner).sum()
 
 
 @needs_xvfb

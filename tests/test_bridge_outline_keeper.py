@@ -1,6 +1,14 @@
-"""The selection outline around the splat engine's Rendered shading (pure logic, no Blender)."""
+"""The selection outline where a view shows a selected splat's colours (pure logic, no Blender)."""
 
-from arap_gs.bridge.outline_keeper import OutlineKeeper
+from arap_gs.bridge.outline_keeper import OutlineKeeper, hides_outline
+
+
+def test_the_outline_goes_where_a_selected_splat_shows_its_colours():
+    for shading in ("RENDERED", "MATERIAL"):  # any engine's Rendered view, and Material Preview
+        assert hides_outline(shading, selected_splat_shown=True)
+        assert not hides_outline(shading, selected_splat_shown=False)  # other objects keep their outline
+    for shading in ("SOLID", "WIREFRAME"):
+        assert not hides_outline(shading, selected_splat_shown=True)
 
 
 def test_rendered_shading_switches_the_outline_off_and_leaving_it_restores_it():

@@ -278,3 +278,54 @@ def test_write_recipe_is_read_by_the_engine(fresh, data, tmp_path, addon):
     assert bpy.ops.arap_gs.write_recipe(filepath=str(path)) == {"FINISHED"}
     recipe = addon.load_recipe(path)
     assert recipe["nodes"] == 1500 and len(recipe["handles"]) == 2
+
+
+@pytest.mark.parametrize("live_on", [False, True])
+def test_reset_splat_keeps_the_handles_and_reset_all_moves_them_back(fresh, data, addon, live_on):
+    """The panel's two Reset buttons: Reset Splat restores the Gaussians exactly and leaves the
+    handles where they were moved (Deform applies the same edit again); Reset All restores the
+    Gaussians and puts every handle back at rest, and a live splat does not follow the handles' way
+    back (it stays not edited)."""
+    from arap_gs.blender import api, live
+    from arap_gs.blender.adapter import splat_object as so
+
+    source = data(FRUIT)
+    obj = import_splat(source)
+    anchor, drag, low, high = place_handles(obj, radius=0.05)
+    rest_pose = drag.matrix_world.copy()
+    drag_handle(drag, (0.0, 0.0, 0.05), (0.0, 0.0, math.radians(25)))
+    moved_pose = drag.matrix_world.copy()
+    assert bpy.ops.arap_gs.deform() == {"FINISHED"}
+    deformed = positions(obj).copy()
+    if live_on:
+        obj.arap_gs.live = True
+        settle(live, obj, 1000.0)
+    rest = addon.load_ply(source)
+
+    bpy.context.view_layer.objects.active = obj
+    assert bpy.ops.arap_gs.reset(handles=False) == {"FINISHED"}
+    assert_matches_scene(obj, rest)
+    assert not so.has_rest_copies(obj)
+    assert drag.matrix_world == moved_pose  # the handles stay where they were moved
+    assert bpy.ops.arap_gs.deform() == {"FINISHED"}
+    np.testing.assert_array_equal(positions(obj), deformed)  # the same edit again
+
+    assert bpy.ops.arap_gs.reset(handles=True) == {"FINISHED"}
+    assert_matches_scene(obj, rest)
+    assert not so.has_rest_copies(obj)
+    assert (drag.matrix_world.translation - rest_pose.translation).length < 1e-6
+    assert all(np.allclose(h.get("translate", 0), 0, atol=1e-6) for h in api.recipe(obj)["handles"])  # anchors: none
+    if live_on:
+        assert live.tick(now=live.time.monotonic() + 10.0) == {}  # nothing to follow: no live step
+    assert_matches_scene(obj, rest)
+    assert not so.has_rest_copies(obj)
+
+
+def test_each_reset_button_says_what_it_does():
+    from types import SimpleNamespace
+
+    from arap_gs.blender.operators.edit import ARAPGS_OT_reset
+
+    splat_only = ARAPGS_OT_reset.description(bpy.context, SimpleNamespace(handles=False))
+    everything = ARAPGS_OT_reset.description(bpy.context, SimpleNamespace(handles=True))
+    assert "handles stay" in splat_only and "back to where it was placed" in everything

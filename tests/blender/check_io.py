@@ -147,7 +147,8 @@ def test_dimensions_are_the_box_of_the_gaussians(fresh, data, quality):
 def test_the_bounds_geometry_draws_nothing(fresh, data, quality):
     """What gives a mesh splat its bounds is a face of no area from the box's lowest to its highest
     corner: no loose vertex (Blender draws those as dots in Object Mode: two selection-coloured dots
-    at the box's corners once showed over the splat), no loose edge, nothing with an area."""
+    at the box's corners once showed over the splat), no loose edge (drawn as a line; an edge
+    extruded from a loose one keeps its loose flag), nothing with an area."""
     obj = import_file(data("playbot/playbot_lod5.ply"))
     if sd.is_native(obj):
         pytest.skip("Blender 5.3's own splats: no display geometry")
@@ -158,6 +159,7 @@ def test_the_bounds_geometry_draws_nothing(fresh, data, quality):
     in_faces = {key for f in mesh.polygons for key in f.edge_keys}
     assert len(mesh.vertices) > 0 and in_edges == set(range(len(mesh.vertices)))
     assert all(tuple(sorted(e.vertices)) in in_faces for e in mesh.edges)
+    assert not any(e.is_loose for e in mesh.edges)  # the flag Blender 3.x draws loose edges by
     assert len(mesh.polygons) > 0 and max(f.area for f in mesh.polygons) == 0.0
     p = sd.positions(obj).astype(np.float64)
     corners = np.array([tuple(v.co) for v in mesh.vertices])

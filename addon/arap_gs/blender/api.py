@@ -261,13 +261,19 @@ def deform(splat, progress=None):
     return edit.deform(_editable(_splat(splat)), progress)[0]
 
 
-def reset(splat):
-    """Restores the splat's rest state (the handles stay where they are)."""
+def reset(splat, handles=False):
+    """Restores the splat's rest state. The handles stay where they are (Deform applies them again),
+    or, with ``handles``, go back to their rest poses too: the edit is undone completely. Returns
+    whether the splat was edited."""
     from . import live
     from .adapter import edit
 
     splat = _editable(_splat(splat))
+    if handles:
+        handles_to_rest(splat)
+        _context().view_layer.update()  # the handles' moves reach live mode's handler now, not later
     live.drop(splat.name)
+    live.forget_moves(splat.name)  # a live splat must not follow the handles' way back to rest
     return edit.reset(splat)
 
 

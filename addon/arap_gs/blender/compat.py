@@ -160,3 +160,10 @@ def draw_progress_bar(layout, settings, fraction, label):
         layout.progress(factor=fraction, type="BAR", text=f"{label}: {100 * fraction:.0f} %")
     else:
         layout.prop(settings, "refine_progress", text=label, slider=True)
+
+
+def declare_depth_write(shader_info):
+    """A shader that writes gl_FragDepth declares it where the API can: GPUShaderCreateInfo.depth_write
+    (in 5.0; not in 3.4 or 4.2, whose OpenGL shaders write it undeclared)."""
+    if hasattr(shader_info, "depth_write"):
+        shader_info.depth_write("ANY")

@@ -192,6 +192,12 @@ def live_step(obj, full=False):
     return time.perf_counter() - t0
 
 
+def forget_moves(name):
+    """Forgets the handle moves recorded for ``name`` and not yet solved (Reset has just put the splat
+    back at rest: a pending live step would deform it again). The next move starts a drag afresh."""
+    _pending.pop(name, None)
+
+
 def drop(obj_name=None):
     """Forgets the cached solver of one object (or of all), cancelling a release in progress."""
     names = list(_pending) if obj_name is None else [obj_name]

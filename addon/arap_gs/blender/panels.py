@@ -109,7 +109,9 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator("arap_gs.deform", icon="MOD_SIMPLEDEFORM")
-        row.operator("arap_gs.reset", icon="FILE_REFRESH")
+        row = layout.row(align=True)  # the tooltips say which is which (ARAPGS_OT_reset.description)
+        row.operator("arap_gs.reset", text="Reset Splat", icon="FILE_REFRESH").handles = False
+        row.operator("arap_gs.reset", text="Reset All", icon="LOOP_BACK").handles = True
         layout.prop(s, "live", icon="PLAY", toggle=True)
         if s.live:
             text = live_status_text(splat.name)

@@ -1,11 +1,12 @@
-"""The selection in the splat engine's Rendered shading: Blender's outline off, bounding boxes on.
+"""The selection where a view shows a splat's colours: Blender's outline off, bounding boxes on.
 
 Blender outlines a selected object along every edge of its display geometry; a splat's display
-is thousands of separate shards or points, so in Rendered shading the outline covers the whole
-image the engine draws. A draw handler of every 3D view switches the view's "Outline Selected"
-off while it shows the engine's Rendered shading and back on when it leaves it (the rules:
-bridge/outline_keeper.py), and draws each selected splat's bounding box in the theme's
-selection colours instead, so what is selected stays visible.
+is thousands of separate shards or points, so in Rendered shading (any engine) and Material
+Preview the outline covers the splat with orange. A draw handler of every 3D view switches the
+view's "Outline Selected" off while it shows a selected mesh splat in those shadings and back on
+when it no longer does (the rules: bridge/outline_keeper.py), and draws each selected splat's
+bounding box in the theme's selection colours instead, so what is selected stays visible.
+Blender 5.3's own splats are Blender's to outline.
 """
 
 import bpy
@@ -15,11 +16,8 @@ from bpy_extras.view3d_utils import location_3d_to_region_2d
 from gpu_extras.batch import batch_for_shader
 from mathutils import Vector
 
-from ..bridge.outline_keeper import OutlineKeeper
+from ..bridge.outline_keeper import OutlineKeeper, hides_outline
 from .adapter import splat_object as so
-from .render_engine import ARAPGS_RenderEngine
-
-ENGINE = ARAPGS_RenderEngine.bl_idname
 # The edges of Object.bound_box, whose corners 0-3 loop around the face at the lowest x and 4-7
 # around the face at the highest, corner i + 4 opposite corner i.
 BOX_EDGES = ((0, 1), (1, 2), (2, 3), (3, 0), (4, 5), (5, 6), (6, 7), (7, 4), (0, 4), (1, 5), (2, 6), (3, 7))
@@ -28,8 +26,12 @@ _keeper = OutlineKeeper()
 _handle = None
 
 
-def rendered_by_splats(context, space):
-    return space.shading.type == "RENDERED" and context.scene is not None and context.scene.render.engine == ENGINE
+def outlined_splats(context, space):
+    """The selected mesh splats this view shows (the ones Blender's outline would speckle)."""
+    if context.view_layer is None:
+        return []
+    return [o for o in context.selected_objects if so.is_splat(o) and not so.is_native(o)
+            and o.visible_get(view_layer=context.view_layer, viewport=space)]
 
 
 def _shader():
@@ -62,16 +64,14 @@ def box_lines(obj, region, view):
 
 
 def draw_boxes(context):
-    """The bounding box of every selected, visible splat object, in the theme's selection colours.
+    """The bounding box of every selected mesh splat the view shows, in the theme's selection colours.
     Drawn in region pixels, after the engine's image and Blender's overlays (a 3D pass here lies
     under the image the engine draws over the whole view)."""
     theme = context.preferences.themes[0].view_3d
     active = context.view_layer.objects.active
     shader = _shader()
     gpu.state.line_width_set(2.0)
-    for obj in context.selected_objects:
-        if not so.is_splat(obj) or not obj.visible_get():
-            continue
+    for obj in outlined_splats(context, context.space_data):
         lines = box_lines(obj, context.region, context.region_data)
         if not lines:
             continue
@@ -87,11 +87,11 @@ def _draw():
     space = context.space_data
     if space is None or space.type != "VIEW_3D":
         return
-    rendered = rendered_by_splats(context, space)
-    change = _keeper.decide(space.as_pointer(), rendered, space.overlay.show_outline_selected)
+    hide = hides_outline(space.shading.type, bool(outlined_splats(context, space)))
+    change = _keeper.decide(space.as_pointer(), hide, space.overlay.show_outline_selected)
     if change is not None:
         space.overlay.show_outline_selected = change
-    if rendered and space.overlay.show_overlays and not space.overlay.show_outline_selected:
+    if hide and space.overlay.show_overlays and not space.overlay.show_outline_selected:
         draw_boxes(context)
 
 

@@ -171,23 +171,39 @@ def _bounds_vertices(tree, geometry):
     """A face of no area spanning the box around the Gaussians' centres (from its lowest to its
     highest corner). The display's points and instances give the object no bounds of their own in
     Blender 3.x and 4.x (Dimensions read 0 x 0 x 0); this face gives it the box and draws nothing: no
-    pixel in any shading, no outline, and none of the dots Blender draws at loose vertices in Object
-    Mode (two loose corner vertices once showed as two selection-coloured dots). (The Bounding Box
-    node reads the mesh's cached bounds; an Attribute Statistic of the positions, which also sorts
-    them for its median, tripled a 1M-Gaussian live update.)"""
+    pixel in any shading, no outline, no dot (Blender draws loose vertices as dots in Object Mode:
+    two loose corner vertices once showed as selection-coloured dots) and no line (3.x draws an edge
+    flagged loose as a line: an edge extruded from a loose one keeps the flag). It is a 2 x 2 grid of
+    no height whose columns are moved onto the two corners. (The Bounding Box node reads the mesh's
+    cached bounds; an Attribute Statistic of the positions, which also sorts them for its median,
+    tripled a 1M-Gaussian live update.)"""
     nodes, links = tree.nodes, tree.links
     box = nodes.new("GeometryNodeBoundBox")
     links.new(geometry, box.inputs["Geometry"])
-    line = nodes.new("GeometryNodeMeshLine")
-    line.mode = "END_POINTS"
-    line.inputs["Count"].default_value = 2
-    links.new(box.outputs["Min"], line.inputs["Start Location"])
-    links.new(box.outputs["Max"], line.inputs["Offset"])  # the end point, in this mode
-    flat = nodes.new("GeometryNodeExtrudeMesh")
-    flat.mode = "EDGES"
-    flat.inputs["Offset Scale"].default_value = 0.0  # the edge extruded by nothing: a quad of no area
-    links.new(line.outputs["Mesh"], flat.inputs["Mesh"])
-    return flat.outputs["Mesh"]
+    grid = nodes.new("GeometryNodeMeshGrid")  # x in {-0.5, 0.5}, y = z = 0: one quad of no area
+    grid.inputs["Size X"].default_value, grid.inputs["Size Y"].default_value = 1.0, 0.0
+    grid.inputs["Vertices X"].default_value = grid.inputs["Vertices Y"].default_value = 2
+    along = nodes.new("ShaderNodeSeparateXYZ")
+    links.new(nodes.new("GeometryNodeInputPosition").outputs["Position"], along.inputs["Vector"])
+    t = _math(nodes, links, "ADD", along.outputs["X"], 0.5)  # 0 at the lowest corner, 1 at the highest
+    span = _vector_math(nodes, links, "SUBTRACT", box.outputs["Max"], box.outputs["Min"])
+    scaled = nodes.new("ShaderNodeVectorMath")
+    scaled.operation = "SCALE"
+    links.new(span, scaled.inputs[0])
+    links.new(t, scaled.inputs["Scale"])
+    corner = _vector_math(nodes, links, "ADD", box.outputs["Min"], scaled.outputs["Vector"])
+    place = nodes.new("GeometryNodeSetPosition")
+    links.new(grid.outputs["Mesh"], place.inputs["Geometry"])
+    links.new(corner, place.inputs["Position"])
+    return place.outputs["Geometry"]
+
+
+def _vector_math(nodes, links, operation, a, b):
+    node = nodes.new("ShaderNodeVectorMath")
+    node.operation = operation
+    links.new(a, node.inputs[0])
+    links.new(b, node.inputs[1])
+    return node.outputs["Vector"]
 
 
 def add_display(obj, quality=False, splat_size=1.0):

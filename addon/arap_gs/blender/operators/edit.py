@@ -1,7 +1,7 @@
 """Handles and the edit: add/remove handles, deform, reset, write the recipe."""
 
 import bpy
-from bpy.props import EnumProperty, FloatProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from .. import api
@@ -181,10 +181,22 @@ class ARAPGS_OT_reset(SplatEditOperator, bpy.types.Operator):
     bl_label = "Reset"
     bl_options = {"REGISTER", "UNDO"}
 
+    handles: BoolProperty(name="Handles Too", description="Also move every handle back to its rest pose",
+                          default=False)
+
+    @classmethod
+    def description(cls, context, properties):
+        if properties.handles:
+            return ("Restore the splat's original Gaussians and move every handle back to where it was placed: "
+                    "the edit is undone completely")
+        return ("Restore the splat's original Gaussians; the handles stay where they were moved, so Deform "
+                "applies the same edit again")
+
     def execute(self, context):
         splat = active_splat(context)
         _object_mode(context)
-        if not api.reset(splat):
+        edited = api.reset(splat, handles=self.handles)
+        if not edited and not self.handles:
             self.report({"INFO"}, f"{splat.name} is not edited")
         return {"FINISHED"}
 
