@@ -278,6 +278,21 @@ def recipe_seeds():
             "not-utf8-key.json": b'{"nodes\xff": 1}'}
 
 
+def track_seeds():
+    edit = {"nodes": 64, "k": 4, "region": {"box_min": [-1, -1, -1], "box_max": [1, 1, 1]},
+            "handles": [{"kind": "anchor", "center": [0, 0, 0], "radius": 0.2, "name": "base"},
+                        {"kind": "drag", "center": [0, 1, 0], "radius": 0.3, "name": "head"},
+                        {"kind": "drag", "center": [1, 0, 0], "radius": 0.1}]}
+    frames = [{"frame": -3, "handles": [{"name": "head", "translate": [0, 0.1, 0]},
+                                        {"rotate": {"axis": [0, 0, 1], "degrees": 30}, "scale": [1, 2, 1]}]},
+              {"frame": 1048574, "handles": [{"rotate": {"quaternion": [1, 0, 0, 0]}}, {}]}]
+    track = {"format": "arap_gs.track", "version": 1, "scene": {"sha256": "0123456789abcdef" * 4, "count": 10},
+             "edit": edit, "frames": frames}
+    return {"full.json": json.dumps(track, indent=1).encode(),
+            "one-frame.json": json.dumps(dict(track, frames=frames[:1])).encode(),
+            "deep.json": b'{"frames": ' + b"[" * 300 + b"]" * 300 + b"}"}
+
+
 def colmap_text_seeds(data_dir):
     model = data_dir / "snowmiku" / "sparse_8" / "0"
     seeds = {}
@@ -399,7 +414,7 @@ def main():
     corpora = {
         "fuzz_ply_header": ply, "fuzz_ply": ply, "fuzz_scene_file": scene_seeds(data_dir),
         "fuzz_sog_files": sog_files_seeds(),
-        "fuzz_recipe": recipe_seeds(), "fuzz_colmap_text": colmap_text_seeds(data_dir),
+        "fuzz_recipe": recipe_seeds(), "fuzz_track": track_seeds(), "fuzz_colmap_text": colmap_text_seeds(data_dir),
         "fuzz_colmap_binary": colmap_binary_seeds(), "fuzz_camera_json": camera_json_seeds(data_dir),
         "fuzz_keras_model": keras_seeds(model_cache), "fuzz_ncnn_model": ncnn_seeds(model_cache),
     }

@@ -58,6 +58,12 @@ def _recipe(tmp, data):
     return path, [lambda: deformation.load_recipe(path)]
 
 
+def _track(tmp, data):
+    path = tmp / "track.json"
+    path.write_bytes(data)
+    return path, [lambda: arap_gs.load_track(path)]
+
+
 def _colmap(extension):
     def unpack(tmp, data):
         folder = write_parts(tmp, [f"cameras.{extension}", f"images.{extension}", f"points3D.{extension}"], data)
@@ -91,6 +97,7 @@ READERS = {
     "fuzz_scene_file": _scene_file,
     "fuzz_sog_files": _sog_files,
     "fuzz_recipe": _recipe,
+    "fuzz_track": _track,
     "fuzz_colmap_text": _colmap("txt"),
     "fuzz_colmap_binary": _colmap("bin"),
     "fuzz_camera_json": _camera_json,
