@@ -123,6 +123,17 @@ def set_up_scene(width, height, samples, threads):
     return scene, cam
 
 
+def set_intrinsics(cam, transforms):
+    """The lens and shift of a transforms.json's pinhole (fl_x for a 36 mm sensor fitted horizontally)."""
+    w, h = int(transforms["w"]), int(transforms["h"])
+    cam.data.sensor_fit = "HORIZONTAL"
+    cam.data.sensor_width = 36.0
+    cam.data.lens = float(transforms["fl_x"]) * 36.0 / w
+    cam.data.shift_x = -(float(transforms["cx"]) - w / 2) / max(w, h)
+    cam.data.shift_y = (float(transforms["cy"]) - h / 2) / max(w, h)
+    cam.data.clip_start, cam.data.clip_end = 0.05, 1000.0
+
+
 def main():
     args = arguments()
     mesh = np.load(args["mesh"])
@@ -133,12 +144,7 @@ def main():
     scene, cam = set_up_scene(w, h, args["samples"], args["threads"])
     obj, textured = build_object(mesh, vertices, args["texture"])
     highlighted = highlight_material(obj, np.load(args["highlight"])) if args["highlight"] else None
-    cam.data.sensor_fit = "HORIZONTAL"
-    cam.data.sensor_width = 36.0
-    cam.data.lens = float(transforms["fl_x"]) * 36.0 / w
-    cam.data.shift_x = -(float(transforms["cx"]) - w / 2) / max(w, h)
-    cam.data.shift_y = (float(transforms["cy"]) - h / 2) / max(w, h)
-    cam.data.clip_start, cam.data.clip_end = 0.05, 1000.0
+    set_intrinsics(cam, transforms)
     os.makedirs(args["out"], exist_ok=True)
     for frame in transforms["frames"]:
         cam.matrix_world = Matrix(frame["transform_matrix"])
@@ -155,4 +161,5 @@ def main():
             bpy.ops.render.render(write_still=True)
 
 
-main()
+if __name__ == "__main__":  # blender --python runs it as __main__; blender_render_frames.py imports it
+    main()

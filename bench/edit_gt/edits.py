@@ -21,7 +21,8 @@ def limb_frame(mesh):
     return bottom, top, float(top[2] - bottom[2]), float(mesh["limb_radius"])
 
 
-def recipe(name, mesh, nodes=2048):
+def recipe(name, mesh, nodes=2048, degrees=None):
+    """The edit's recipe; ``degrees`` replaces the bend's 60 or the twist's 90 (animated.py's frames)."""
     bottom, top, length, radius = limb_frame(mesh)
     foot = bottom + [0, 0, 0.06 * length]       # above the base's top, so the base is outside the region
     anchor = foot + [0, 0, 0.06 * length]
@@ -30,14 +31,18 @@ def recipe(name, mesh, nodes=2048):
     d = float(grip[2] - anchor[2])
     drag = {"kind": "drag", "center": grip.tolist(), "radius": 0.12 * length + 0.5 * radius}
     if name == "bend":
-        theta = np.radians(60.0)
-        rho = d / theta  # the arc through the anchor with the handle's distance as its length
-        moved = anchor + [0, -rho * (1 - np.cos(theta)), rho * np.sin(theta)]
-        drag.update(translate=(moved - grip).tolist(), rotate={"axis": [1, 0, 0], "degrees": 60.0})
+        degrees = 60.0 if degrees is None else float(degrees)
+        theta = np.radians(degrees)
+        # The arc through the anchor with the handle's distance as its length (radius d / theta;
+        # at theta = 0 its limit, the straight limb).
+        rho = d / theta if theta else 0.0
+        moved = anchor + [0, -rho * (1 - np.cos(theta)), rho * np.sin(theta)] if theta else grip
+        drag.update(translate=(moved - grip).tolist(), rotate={"axis": [1, 0, 0], "degrees": degrees})
     elif name == "stretch":
         drag.update(translate=[0.0, 0.0, 0.5 * (float(grip[2]) - float(foot[2]))])
     elif name == "twist":
-        drag.update(translate=[0.0, 0.0, 0.0], rotate={"axis": [0, 0, 1], "degrees": 90.0})
+        drag.update(translate=[0.0, 0.0, 0.0], rotate={"axis": [0, 0, 1], "degrees": 90.0 if degrees is None
+                                                        else float(degrees)})
     else:
         raise ValueError(f"edit: expected one of {EDITS}, got {name!r}")
     reach = 3 * radius + length
