@@ -132,13 +132,17 @@ def test_sample_runs_headless_and_matches_the_engine(tmp_path, addon_zip):
     assert np.abs(frame.astype(int) - before.astype(int)).max() <= 1
 
 
-def test_committed_sample_is_what_the_script_makes(tmp_path):
+ANIMATED_SAMPLE = ROOT / "blend_samples" / "figure_nod.blend"
+
+
+@pytest.mark.parametrize("sample", [SAMPLE, ANIMATED_SAMPLE], ids=lambda p: p.name)
+def test_committed_sample_is_what_the_script_makes(tmp_path, sample):
     import numpy as np
 
     blender(tmp_path, "--factory-startup", "--python", ROOT / "blend_samples" / "make_samples.py", "--",
             "--out", tmp_path)
     dumps = []
-    for name, blend in (("committed", SAMPLE), ("made", tmp_path / "figure_and_bar.blend")):
+    for name, blend in (("committed", sample), ("made", tmp_path / sample.name)):
         target = tmp_path / f"{name}.npz"
         blender(tmp_path, "--factory-startup", blend, "--python", CHECKS / "dump_splats.py", "--", target)
         dumps.append(np.load(target))
@@ -146,7 +150,35 @@ def test_committed_sample_is_what_the_script_makes(tmp_path):
     assert sorted(committed.files) == sorted(made.files) and len(committed.files) > 20
     for key in committed.files:
         np.testing.assert_array_equal(committed[key], made[key], err_msg=key)
-    assert SAMPLE.stat().st_size < 3e6
+    assert sample.stat().st_size < 3e6
+
+
+def test_animated_sample_renders_its_frames_and_the_cli_reproduces_them(tmp_path, addon_zip):
+    """blend_samples/run_animation.py: the nodding Figure's frames rendered and exported; the CLI's animate
+    of the exported track gives the same files; `blender -b figure_nod.blend -a` renders those frames."""
+    import numpy as np
+
+    import arap_gs
+    from arap_gs.animation import animate
+
+    blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
+    out = tmp_path / "animation"
+    blender(tmp_path, ANIMATED_SAMPLE, "--python-exit-code", "1", "--python",
+            ROOT / "blend_samples" / "run_animation.py", "--", "--out", out, "--frames", "1", "7", "19")
+    summary = json.loads((out / "summary.json").read_text())
+    assert [summary["frames"][f]["source"] for f in ("1", "7", "19")] == ["EXACT"] * 3
+    renders = {f: read_png(out / f"frame_{f:04d}.png") for f in (1, 7, 19)}
+    for a, b in ((1, 7), (1, 19), (7, 19)):  # the head nods: only a part of each frame changes
+        changed = (abs(renders[a].astype(int) - renders[b].astype(int)).max(axis=2) > 8).mean()
+        assert 0.002 < changed < 0.2, (a, b, changed)
+    animate(str(out / "Figure_rest.ply"), str(out / "Figure.track.json"), str(tmp_path / "cli_####.ply"))
+    for f in (1, 7, 19):
+        exported, cli = arap_gs.load_ply(out / f"Figure_{f:04d}.ply"), arap_gs.load_ply(tmp_path / f"cli_{f:04d}.ply")
+        for field in ("means", "rotations", "log_scales", "f_rest"):
+            assert np.array_equal(getattr(exported, field), getattr(cli, field)), (f, field)
+    # The render job: `-a` over frames 7..7 renders what the sample rendered at frame 7.
+    blender(tmp_path, ANIMATED_SAMPLE, "-o", tmp_path / "job_####", "-F", "PNG", "-s", "7", "-e", "7", "-a")
+    assert np.abs(read_png(tmp_path / "job_0007.png").astype(int) - renders[7].astype(int)).max() <= 1
 
 
 def saturated_fraction(image):
@@ -173,13 +205,13 @@ needs_xvfb = pytest.mark.skipif(shutil.which("xvfb-run") is None,
                                 reason="xvfb-run is not installed (apt-get install xvfb)")
 
 
-def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None):
-    """Runs ``script`` (tests/blender/) in a real Blender window under Xvfb on the sample, with the
-    add-on installed from the zip, writing into ``out``; returns its results.json (and the
+def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None, blend=None):
+    """Runs ``script`` (tests/blender/) in a real Blender window under Xvfb on the sample (or ``blend``),
+    with the add-on installed from the zip, writing into ``out``; returns its results.json (and the
     environment's ``env`` added)."""
     blender(tmp_path, "--factory-startup", "--python", CHECKS / "enable_and_save_prefs.py", "--", addon_zip)
     command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
-               "--enable-event-simulate", str(SAMPLE), "--python", str(CHECKS / script),
+               "--enable-event-simulate", str(blend or SAMPLE), "--python", str(CHECKS / script),
                "--", "--out", str(out), *map(str, args)]
     proc = subprocess.run(command, env=blender_env(tmp_path, **(env or {})), capture_output=True, text=True,
                           timeout=timeout, cwd=str(tmp_path))
@@ -389,7 +421,10 @@ def test_live_drag_stays_live_in_every_shading_mode(tmp_path, addon_zip):
     """A handle dragged in a real window, in Solid (Points and Quality), Material Preview and
     Rendered shading: however long a redraw takes, the moves get live steps, a release solve
     starts at most once while the handle moves (the first move, before the drag has a rhythm),
-    and the release is solved and written once it stops. (Figures: bench/blender_live_window.py.)"""
+    and the release is solved and written once it stops. (Figures: bench/blender_live_window.py.)
+    Then a real grab and what the Live indicator says, and where."""
+    import numpy as np
+
     passes = 10
     results = window_results(tmp_path, addon_zip, "window_live_drag.py", tmp_path / "drag", "--count", 30000,
                              "--seconds", 1, "--passes", passes, timeout=400)
@@ -402,6 +437,25 @@ def test_live_drag_stays_live_in_every_shading_mode(tmp_path, addon_zip):
         assert mode["release_written"], (key, mode)
         shot = read_png(mode["screenshot"])
         assert shot[..., :3].std() > 20, key  # a drawn window, not a blank one
+
+    # A real grab (G, mouse moves, a click): the indicator follows with a rate it can show (it once read
+    # "0 steps/s" at these rates), says "held still" once the rest is solved while the handle is still
+    # held (it said "up to date"), and "up to date" after the click
+    grab = results["grab"]
+    assert grab["moving"] and all(text.startswith("following") for text in grab["moving"]), grab["moving"]
+    assert any("step" in text for text in grab["moving"]) and not any("0 steps/s" in t for t in grab["moving"])
+    assert grab["held_still"] == "held still: solved in full" and grab["released"] == "up to date"
+    # ... drawn at the view's bottom right, clear of the last operator's panel that the grab opened
+    x, y, w, h = grab["view_region"]
+    view = read_png(grab["released_screenshot"])[800 - (y + h):800 - y, x:x + w, :3].astype(int)
+    live_orange = (view[..., 0] > 200) & (np.abs(view[..., 1] - 140) < 45) & (view[..., 2] < 110)  # LIVE_COLOUR
+    rows, cols = np.nonzero(live_orange[-60:])  # the bottom strip
+    assert len(cols) > 50 and cols.min() > w // 2, (len(cols), cols.min() if len(cols) else None)
+    if grab["hud_region"] is not None:  # the panel, in window pixels
+        hx, hy, hw, hh = grab["hud_region"]
+        assert cols.min() + x > hx + hw
+    # Ctrl-Z undoes the grab while the add-on's event watcher runs
+    assert grab["after_grab"] != grab["before_grab"] and grab["after_undo"] == grab["before_grab"]
 
 
 def camera_frame_pixels(shot, size):
@@ -455,3 +509,24 @@ def test_solid_and_material_preview_show_the_splats_colours_as_f12_does(tmp_path
     assert saturation(patch("solid_points")) > 25 and saturation(patch("solid_occluded")) < 8
     redraw = results["redraw"]["points"]
     assert redraw["with_overlay_s"] > 0 and redraw["without_overlay_s"] > 0
+
+
+@needs_xvfb
+def test_window_playback_is_coarse_then_exact_and_plays_the_bake(tmp_path, addon_zip):
+    """The nodding Figure played in a real window: coarse frames while it plays, the frame it stops at
+    solved exactly by itself (bit for bit arap_gs.deform), Bake Animation modal with the window drawing
+    meanwhile, then playback from the bake with no solve."""
+    results = window_results(tmp_path, addon_zip, "window_playback.py", tmp_path / "play", timeout=600,
+                             blend=ANIMATED_SAMPLE)
+    first = results["first_playback"]
+    assert first["sources"] == ["COARSE"] and len(set(first["frames"])) >= 12, first
+    assert results["exact_frame"] == results["stopped_at"] and results["exact_equals_deform"] is True
+    assert results["bake_state"] == "finished" and results["redraws_while_baking"] >= 3
+    assert results["bake_summary"]["frames"] == 24 and results["bake_summary"]["stale"] == []
+    baked = results["baked_playback"]
+    assert baked["sources"] == ["BAKED"] and len(set(baked["frames"])) >= 12, baked
+    print(f"playback: {first['frames_per_s']:.1f} frames/s coarse, {baked['frames_per_s']:.1f} from the bake; "
+          f"exact {results['exact_after_s']:.2f} s after stopping; bake {results['bake_s']:.1f} s")
+    for name in ("playing_screenshot", "baked_screenshot"):
+        assert read_png(results[name]).shape[0] == 800
+

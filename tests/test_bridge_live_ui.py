@@ -1,10 +1,12 @@
 """Pure logic behind live mode and the sidebar: when a drag counts as released
-(bridge/live_release.py) and how labels are broken into lines (bridge/line_breaks.py)."""
+(bridge/live_release.py), what the Live indicator says (bridge/live_status.py) and how labels and
+status-bar messages are broken into lines (bridge/line_breaks.py)."""
 
 import pytest
 
 from arap_gs.bridge.line_breaks import STATUS_CHARS, fit_lines, status_line
 from arap_gs.bridge.live_release import MAX_CYCLE, RELEASE_CYCLES, ReleaseClock
+from arap_gs.bridge.live_status import StepRate, rate_text, status_text
 
 SETTLE = 0.3
 
@@ -110,3 +112,56 @@ def test_a_status_line_fits_and_points_to_the_whole_message(message):
     else:
         assert line.endswith("(details: Info editor)")
         assert message.startswith(line.split("\u2026")[0].replace(" (details: Info editor)", ""))
+
+
+# --- the Live indicator's text (bridge/live_status.py)
+
+
+def rate_of(times):
+    rate = StepRate()
+    for t in times:
+        rate.step(t)
+    return rate
+
+
+@pytest.mark.parametrize("gap, expected", [(1 / 30, "30 steps/s"), (0.4, "2.5 steps/s"), (2.0, "0.5 steps/s"),
+                                           (2.1, "0.48 steps/s")])
+def test_the_rate_reads_right_however_slow_the_steps(gap, expected):
+    """A view that redraws every 2 s once read "0 steps/s" (the rate counted steps of the last 2 s)."""
+    times = [10.0 + gap * i for i in range(12)]
+    assert rate_text(rate_of(times).per_second(times[-1] + 0.01)) == expected
+
+
+def test_one_step_has_no_rate_and_old_steps_do_not_count():
+    assert rate_of([5.0]).per_second(5.1) is None and rate_text(None) == ""
+    assert status_text("live", None, 5.1, rate_of([5.0])) == "following"
+    old_and_new = rate_of([0.0, 1.0, 30.0, 31.0])  # a pause of half a minute: only the recent steps
+    assert old_and_new.per_second(31.0) == pytest.approx(1.0)
+
+
+def test_up_to_date_only_once_the_handle_is_released():
+    rate = rate_of([1.0, 1.5, 2.0])
+    assert status_text("full", True, 10.0, rate) == "held still: solved in full"
+    assert status_text("releasing", True, 10.0, rate) == "held still: solving in full"
+    assert status_text("full", False, 10.0, rate) == "up to date"
+    assert status_text("releasing", False, 10.0, rate) == "solving the release"
+    assert status_text("full", None, 10.0, rate) == "up to date"  # no window: nobody holds a handle
+    assert status_text("failed", False, 10.0, rate, message="no nodes") == "failed: no nodes"
+
+
+def test_a_slow_drag_reads_following_throughout():
+    """At 500k in Solid shading a pass of Blender's loop takes about 2 s: the release rule may start a
+    full solve between two moves, which the next move cancels. The indicator said solving, following,
+    up to date by turns; while the handle is held and moving at its own rhythm it says following."""
+    rate, cycle, texts = StepRate(), 2.0, []
+    for i in range(8):
+        t = 100.0 + cycle * i
+        rate.step(t)
+        texts.append(status_text("live", True, t, rate, cycle))
+        texts.append(status_text("releasing" if i % 2 else "full", True, t + 1.9, rate, cycle))  # between moves
+    assert all(text.startswith("following") for text in texts), texts
+    assert texts[-1] == "following (0.5 steps/s)"
+    # A drag's first move starts a release (it has no rhythm yet) before its first live step.
+    assert status_text("releasing", True, 200.1, rate, cycle, last_move=200.0).startswith("following")
+    # Held still long after the last move: what the handle rests at is solved, but it is not released.
+    assert status_text("full", True, 100.0 + 7 * cycle + 3 * cycle + 0.1, rate, cycle) == "held still: solved in full"

@@ -14,7 +14,9 @@ handle on every pass of Blender's main loop, as the mouse moves it during a grab
 Recorded per mode: the main loop's pass time while dragging, the live step's share of
 it (solve and writing positions), live steps per second, release solves started while the handle was still moving,
 whether the release was written after it stopped, and a screenshot taken mid-drag
-(with the Live indicator). Writes DIR/results.json.
+(with the Live indicator). Then a real grab in the last mode (events: G, mouse moves, a click):
+what the Live indicator says while moving, held still and after the click (class Grab).
+Writes DIR/results.json.
 """
 
 import os
@@ -162,8 +164,119 @@ def sidebar_screenshot():
     RESULTS["sidebar_region"] = sidebar_region()
 
 
+class Grab:
+    """A real grab of the drag handle (G, mouse moves, a click to confirm, simulated as events), with
+    what the Live indicator says: while moving, while held still once the rest is solved, after the
+    click. The last operator's panel (bottom left) then shows: the indicator must not be under it."""
+
+    MOVES, STEP_PX, WAIT_S = 5, 8, 30
+
+    def __init__(self):
+        self.record = RESULTS.setdefault("grab", {"moving": []})
+        self.started = {}
+        self.moves = 0
+        self._pass_timer = self._move  # one bound method, so that the timer can be looked up
+
+    def text(self):
+        from arap_gs.blender import live
+
+        return live.status_text("Figure")
+
+    def waited(self, what):
+        self.started.setdefault(what, time.monotonic())
+        if time.monotonic() - self.started[what] > self.WAIT_S:
+            raise RuntimeError(f"waited {self.WAIT_S} s for {what}; the indicator says {self.text()!r}")
+        return False
+
+    def start(self):
+        from arap_gs.blender import live
+
+        live.wait_for_releases()
+        window, area, regions = view3d()
+        for o in bpy.context.view_layer.objects:
+            o.select_set(o.name == "Figure.drag")
+        bpy.context.view_layer.objects.active = drag_handle()
+        region = regions["WINDOW"]
+        self.x, self.y = region.x + region.width // 2, region.y + region.height // 2
+        window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=self.x, y=self.y)
+        self.record["before_grab"] = list(drag_handle().location)
+        with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+            bpy.ops.ed.undo_push(message="before the grab")  # the timer's drags above pushed none
+        window.event_simulate(type="G", value="PRESS", x=self.x, y=self.y)
+        window.event_simulate(type="G", value="RELEASE", x=self.x, y=self.y)
+        self.moves = 0
+
+    def _move(self):
+        """One mouse move per pass of the main loop (a timer of 0 s runs once per pass), as a hand
+        moves it; the indicator is read before each."""
+        if self.moves:
+            self.record["moving"].append(self.text())
+        if self.moves == self.MOVES:
+            return None
+        self.moves += 1
+        self.x += self.STEP_PX
+        bpy.context.window_manager.windows[0].event_simulate(type="MOUSEMOVE", value="NOTHING", x=self.x, y=self.y)
+        return 0.0
+
+    def moving(self):
+        if self.moves == 0 and not bpy.app.timers.is_registered(self._pass_timer):
+            bpy.app.timers.register(self._pass_timer, first_interval=0.0)
+        return self.moves == self.MOVES and not bpy.app.timers.is_registered(self._pass_timer)
+
+    def held_still(self):
+        """The handle rests, still held: once the rest is solved in full and the drag's rhythm says it
+        rests (live_status.FOLLOW_CYCLES), what the indicator says."""
+        from arap_gs.blender import live
+
+        state = live.ui_state.LIVE_STATUS.get("Figure", {}).get("state")
+        if state != "full" or self.text().startswith("following"):
+            return self.waited("the rest to be solved")
+        self.record["held_still"], self.record["held_state"] = self.text(), state
+        return True
+
+    def held_screenshot(self):
+        """A pass later, when the window shows that text."""
+        self.record["held_screenshot"] = screenshot(os.path.join(OUT, "grab_held.png"))
+
+    def confirm(self):
+        window = bpy.context.window_manager.windows[0]
+        window.event_simulate(type="LEFTMOUSE", value="PRESS", x=self.x, y=self.y)
+        window.event_simulate(type="LEFTMOUSE", value="RELEASE", x=self.x, y=self.y)
+
+    def released(self):
+        if self.text() != "up to date":
+            return self.waited("the indicator to say up to date")
+        self.record["released"] = self.text()
+        _, area, regions = view3d()
+        view = regions["WINDOW"]
+        self.record["view_region"] = [view.x, view.y, view.width, view.height]
+        hud = regions.get("HUD")
+        self.record["hud_region"] = [hud.x, hud.y, hud.width, hud.height] if hud is not None and hud.width > 1 else None
+        self.record["released_screenshot"] = screenshot(os.path.join(OUT, "grab_released.png"))
+        self.record["after_grab"] = list(drag_handle().location)
+        return True
+
+    def undo(self):
+        """Ctrl-Z through the window (the add-on's event watcher runs meanwhile): the grab is undone."""
+        x, y = self.x, self.y
+        window = bpy.context.window_manager.windows[0]
+        window.event_simulate(type="Z", value="PRESS", x=x, y=y, ctrl=True)
+        window.event_simulate(type="Z", value="RELEASE", x=x, y=y, ctrl=True)
+
+    def undone(self):
+        self.record["after_undo"] = list(drag_handle().location)
+
+    def steps(self):
+        return [(0.5, _named(self.start, "grab_start")), (0.3, _named(self.moving, "grab_moves")),
+                (0.2, _named(self.held_still, "grab_held_still")),
+                (0.5, _named(self.held_screenshot, "grab_held_screenshot")), (0.2, _named(self.confirm, "grab_confirm")),
+                (0.2, _named(self.released, "grab_released")), (0.2, _named(self.undo, "grab_undo")),
+                (0.5, _named(self.undone, "grab_undone"))]
+
+
 STEPS = [(1.0, prepare), (1.0, open_sidebar_tab)]
 for shading, quality in MODES:
     STEPS += steps_for(shading, quality)
 STEPS.append((1.0, sidebar_screenshot))
+STEPS += Grab().steps()
 run_steps(STEPS, RESULTS, OUT)

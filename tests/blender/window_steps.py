@@ -105,6 +105,8 @@ def run_steps(steps, results, out, persistent=False):
         if done is False:
             return 0.05
         results["steps"].append(step.__name__)
+        # seconds from the previous step's end to this one's: what each step costs a test run
+        results.setdefault("step_seconds", {})[step.__name__] = round(time.monotonic() - state["t"], 2)
         state["i"] += 1
         state["t"] = time.monotonic()
         return finish() if state["i"] == len(steps) else 0.1

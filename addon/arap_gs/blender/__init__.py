@@ -15,6 +15,8 @@
     display_upgrade.py  displays of files made by an older add-on rebuilt on opening
     refine_progress.py  Refine's progress bars (status bar, sidebar)
     live.py         live mode: depsgraph handler, timer, the cached live solvers
+    timeline.py     animated handles: each frame's deformation (frame handler; exact, coarse or baked); live_watch.py
+                    whether a handle is still held (for the Live indicator)
     render_engine.py  the render engine "Gaussian Splat" (F12 with the native rasterizer)
 
 Classes are registered from one tuple, :data:`CLASSES`. Nothing here needs the
@@ -23,12 +25,12 @@ native engine to register: without it the panel says why and what to do.
 
 import bpy
 
-from . import (colour_overlay, display_upgrade, live, panels, preferences, properties, render_engine,
-               selection_outline, view_notices)
-from .operators import edit, io_ply, refine
+from . import (colour_overlay, display_upgrade, live, live_watch, panels, preferences, properties,
+               render_engine, selection_outline, timeline, view_notices)
+from .operators import animation, edit, io_ply, refine
 
-CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES + panels.CLASSES
-           + render_engine.CLASSES)
+CLASSES = (properties.CLASSES + preferences.CLASSES + io_ply.CLASSES + edit.CLASSES + refine.CLASSES
+           + animation.CLASSES + panels.CLASSES + render_engine.CLASSES + live_watch.CLASSES)
 MENUS = io_ply.MENUS
 
 
@@ -40,6 +42,7 @@ def register():
         menu.append(draw)
     render_engine.add_to_panels()
     live.register()
+    timeline.register()
     view_notices.register()
     selection_outline.register()
     colour_overlay.register()
@@ -51,6 +54,7 @@ def unregister():
     colour_overlay.unregister()
     selection_outline.unregister()
     view_notices.unregister()
+    timeline.unregister()
     live.unregister()
     render_engine.remove_from_panels()
     for menu, draw in reversed(MENUS):

@@ -21,14 +21,15 @@ Timers never run in background mode: tests call :func:`record_updates` (or
 import json
 import threading
 import time
-from collections import deque
 
 import bpy
 from bpy.app.handlers import persistent
 
 from ..bridge.callback_forwarding import forward
+from ..bridge import live_status
 from ..bridge.live_release import ReleaseClock
-from . import ui_state
+from ..bridge.live_status import StepRate
+from . import live_watch, ui_state
 from .adapter import edit
 from .adapter import splat_object as so
 from .preferences import preferences
@@ -144,7 +145,6 @@ _SOLVERS = {}
 # splat object name -> {"clock": its ReleaseClock (the time of the last handle move, the drag's rhythm),
 #                        "solved": time of the last live solve, "job": a ReleaseJob in progress}
 _pending = {}
-STEP_RATE_WINDOW = 2.0  # s of live steps the steps-per-second figure counts
 
 
 def _entry(name):
@@ -232,6 +232,7 @@ def record_updates(depsgraph, now=None):
         splat = _moved_splat(update)
         if splat is not None:
             _entry(splat.name)["clock"].moved(now)
+            live_watch.moved(_status(splat.name), now)
 
 
 @persistent
@@ -296,6 +297,7 @@ def tick(now=None):
     """
     now = time.monotonic() if now is None else now
     interval, settle = _timings()
+    live_watch.ensure_running()
     done = {}
     for name, entry in list(_pending.items()):
         obj = bpy.data.objects.get(name)
@@ -318,27 +320,48 @@ def tick(now=None):
         if what is not None:
             done[name] = what
             _set_status(name, what, now)
+    _redraw_if_the_indicator_changed(now)
     return done
 
 
+_shown = {}  # splat object name -> the indicator's text last asked to be drawn
+
+
+def _redraw_if_the_indicator_changed(now):
+    """The indicator's text also changes with time alone (a drag at rest, a handle released), when
+    nothing else redraws the view: the 3D views are redrawn when it does."""
+    texts = {name: status_text(name, now) for name in ui_state.LIVE_OBJECTS}
+    if texts == _shown:
+        return
+    _shown.clear()
+    _shown.update(texts)
+    for window in bpy.context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+
+
+def _status(name):
+    """The live status of ``name`` (ui_state.LIVE_STATUS): what the panel and the view's indicator show."""
+    return ui_state.LIVE_STATUS.setdefault(name, {"state": "", "rate": StepRate(), "message": "", "cycle": 0.0})
+
+
 def _set_status(name, what, now, message=""):
-    """What the panel and the view's Live indicator show (ui_state.LIVE_STATUS)."""
-    status = ui_state.LIVE_STATUS.setdefault(name, {"state": "", "steps": deque(), "message": ""})
+    status = _status(name)
     status["state"], status["message"] = what, message
-    steps = status["steps"]
     if what == "live":
-        steps.append(now)
-    while steps and now - steps[0] > STEP_RATE_WINDOW:
-        steps.popleft()
+        status["rate"].step(now)
+        entry = _pending.get(name)
+        if entry is not None:
+            status["cycle"] = entry["clock"].cycle()
 
 
-def steps_per_second(name):
-    """Live steps per second of ``name`` over the last STEP_RATE_WINDOW seconds of steps."""
-    status = ui_state.LIVE_STATUS.get(name)
-    if status is None or len(status["steps"]) < 2:
-        return 0.0
-    steps = status["steps"]
-    return (len(steps) - 1) / max(steps[-1] - steps[0], 1e-6)
+def status_text(name, now=None):
+    """What live mode is doing for ``name``, e.g. "following (1.5 steps/s)" (bridge/live_status.py)."""
+    status = _status(name)
+    return live_status.status_text(status["state"] or "full", live_watch.held(status),
+                                   time.monotonic() if now is None else now, status["rate"], status["cycle"],
+                                   status["message"], status.get("last_move"))
 
 
 def finish_release(obj):

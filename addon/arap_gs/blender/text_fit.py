@@ -8,7 +8,8 @@ import bpy
 from ..bridge.line_breaks import fit_lines
 from . import compat
 
-PANEL_MARGIN_PX = 46   # panel and box borders on both sides, at a UI scale of 1
+PANEL_MARGIN_PX = 56   # panel and box borders on both sides and the label's own padding, at a UI scale of 1
+# (46 left a label a pixel too wide at 3.4.1's scale 1.04: Blender cut "Following (a step every 1.1 s)")
 ICON_PX = 22           # a label's icon and its gap, at a UI scale of 1
 
 

@@ -5,7 +5,7 @@ import blf
 import bpy
 
 from . import compat, live
-from .ui_state import LIVE_OBJECTS, LIVE_STATUS
+from .ui_state import LIVE_OBJECTS
 
 MARGIN_PX = 14
 LINE_PX = 18
@@ -25,37 +25,38 @@ TOOLBAR_PX = 56  # the toolbar overlapping the view's left edge, at a UI scale o
 VIEW_TEXT_PX = 84  # the view's own text (view name, collection, grid scale) at its top left
 
 
-def draw_lines(lines, colour, from_top, region):
+def right_edge(region, area):
+    """The x (region pixels) where the view's free space ends on the right: the sidebar's left edge
+    when the sidebar overlaps the view (Region Overlap, Blender's default), else the region's edge."""
+    for other in (area.regions if area is not None else ()):
+        if other.type == "UI" and other.width > 1 and region.x < other.x < region.x + region.width:
+            return other.x - region.x
+    return region.width
+
+
+def draw_lines(lines, colour, from_top, region, area=None):
     """Draws ``lines`` at the region's left, below the view's own text and right of the toolbar
-    (``from_top``), or along its bottom edge."""
+    (``from_top``), or right-aligned along its bottom edge, left of the sidebar: the bottom left is
+    where Blender puts the last operator's panel, which covered the Live indicator there."""
     scale = _font_size(12)
     blf.color(0, *colour)
     blf.enable(0, blf.SHADOW)
     blf.shadow(0, 3, 0.0, 0.0, 0.0, 0.8)
+    right = right_edge(region, area)
     for i, line in enumerate(lines):
         if from_top:
             x, y = scale * TOOLBAR_PX, region.height - scale * (VIEW_TEXT_PX + LINE_PX * (i + 1))
         else:
-            x, y = scale * MARGIN_PX, scale * (MARGIN_PX + LINE_PX * (len(lines) - 1 - i))
+            x = right - scale * MARGIN_PX - blf.dimensions(0, line)[0]
+            y = scale * (MARGIN_PX + LINE_PX * (len(lines) - 1 - i))
         blf.position(0, x, y, 0)
         blf.draw(0, line)
     blf.disable(0, blf.SHADOW)
 
 
-LIVE_TEXT = {"starting": "first solve", "live": "following", "releasing": "solving the release",
-             "full": "up to date", "failed": "failed"}
-
-
 def live_status_text(name):
     """What live mode is doing for ``name``, e.g. "following (12 steps/s)": short, to fit the sidebar."""
-    status = LIVE_STATUS.get(name, {})
-    state = status.get("state", "full")
-    text = LIVE_TEXT.get(state, "on")
-    if state == "live":
-        text += f" ({live.steps_per_second(name):.0f} steps/s)"
-    elif state == "failed" and status.get("message"):
-        text += f": {status['message']}"
-    return text
+    return live.status_text(name)
 
 
 def live_lines():
@@ -67,7 +68,7 @@ def live_lines():
 def _draw_live():
     lines = live_lines()
     if lines and bpy.context.region is not None:
-        draw_lines(lines, LIVE_COLOUR, from_top=False, region=bpy.context.region)
+        draw_lines(lines, LIVE_COLOUR, from_top=False, region=bpy.context.region, area=bpy.context.area)
 
 
 def draw_problem(message, region):
