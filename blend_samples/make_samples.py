@@ -1,4 +1,5 @@
-"""Makes the sample scene blend_samples/figure_and_bar.blend from Blender's own primitives.
+"""Makes the sample scenes blend_samples/figure_and_bar.blend and figure_nod.blend from Blender's own
+primitives.
 
     blender -b --factory-startup --python blend_samples/make_samples.py [-- --out blend_samples]
 
@@ -11,6 +12,11 @@ with fixed segment counts). No third-party data. Two splat objects:
   Bar     a striped bar (box); an anchor at its left end, a drag handle at the
           right end. Demo edit: pull the right end 0.6 to the right (stretch,
           with affine interpolation so the Gaussians stretch with it).
+
+figure_nod.blend holds the same Figure rigged: its head's drag handle is parented to the bone of a
+small armature (a neck bone from the neck's top to the top of the head) whose action nods the head
+over frames 1-24 (down 25 degrees, back, up 15 degrees, back); the anchor holds the body. Playing the
+timeline, rendering (-a) or Bake Animation deform the splat frame by frame.
 
 Gaussians are flat discs on the surfaces (the smallest axis along the normal),
 coloured per part, with a small band-1 SH term. Each drag handle stores its demo
@@ -225,6 +231,62 @@ def build_scene():
     return scene
 
 
+NOD_DEGREES = ((1, 0.0), (7, -25.0), (13, 0.0), (19, 15.0), (24, 0.0))  # (frame, neck bone angle about X)
+
+
+def build_rigged_figure():
+    """The Figure, its head's handle on the neck bone of an armature that nods over frames 1-24."""
+    from arap_gs.blender import api
+
+    bpy.ops.wm.read_homefile(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end, scene.render.fps = 1, 24, 24
+    rng = np.random.default_rng(SEED)
+    figure = api.new_splat_object(make_figure(rng), "Figure")
+    figure.arap_gs.nodes, figure.arap_gs.iterations = 3000, 30
+    add_handles(figure, [("ANCHOR", BODY_CENTRE, 0.62, None), ("DRAG", HEAD_CENTRE, 0.36, None)])
+    drag = next(h for h in api.handles(figure) if h.arap_gs_handle.kind == "DRAG")
+    rig = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
+    scene.collection.objects.link(rig)
+    rig.location = figure.matrix_world @ Vector(NECK_TOP.tolist())
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    bone = rig.data.edit_bones.new("Neck")
+    bone.head, bone.tail = (0.0, 0.0, 0.0), (0.0, 0.0, 0.6)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    world = drag.matrix_world.copy()
+    drag.parent, drag.parent_type, drag.parent_bone = rig, "BONE", "Neck"
+    bpy.context.view_layer.update()
+    drag.matrix_world = world  # the bone at rest moves nothing
+    pose = rig.pose.bones["Neck"]
+    pose.rotation_mode = "XYZ"
+    for frame, degrees in NOD_DEGREES:
+        pose.rotation_euler = (np.radians(degrees), 0.0, 0.0)
+        pose.keyframe_insert("rotation_euler", frame=frame)
+    figure.arap_gs.animate = True
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(camera)
+    camera.location = (0.9, -3.1, 1.2)  # the nod half in profile, from the front right
+    camera.rotation_euler = (Vector((-1.0, 0.0, 0.85)) - camera.location).to_track_quat("-Z", "Y").to_euler()
+    camera.data.lens = 36
+    scene.camera = camera
+    scene.world = bpy.data.worlds.new("World")
+    scene.world.color = (0.02, 0.025, 0.035)
+    scene.render.engine = "ARAPGS_SPLAT"
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 480, 360, 100
+    scene.render.dither_intensity = 0.0
+    scene.view_settings.view_transform = "Standard"
+    scene.frame_set(1)
+    bpy.context.view_layer.objects.active = figure
+    return scene
+
+
+def save(path):
+    bpy.context.preferences.filepaths.save_version = 0  # no .blend1 backup beside it
+    bpy.ops.wm.save_as_mainfile(filepath=path, compress=True)
+    print(f"make_samples.py: wrote {path} ({os.path.getsize(path) / 1e6:.1f} MB)")
+
+
 def main():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     parser = argparse.ArgumentParser(prog="make_samples.py")
@@ -232,10 +294,9 @@ def main():
     args = parser.parse_args(argv)
     sample_addon.enable_addon("make_samples.py")
     build_scene()
-    path = os.path.join(args.out, "figure_and_bar.blend")
-    bpy.context.preferences.filepaths.save_version = 0  # no figure_and_bar.blend1 backup beside it
-    bpy.ops.wm.save_as_mainfile(filepath=path, compress=True)
-    print(f"make_samples.py: wrote {path} ({os.path.getsize(path) / 1e6:.1f} MB)")
+    save(os.path.join(args.out, "figure_and_bar.blend"))
+    build_rigged_figure()
+    save(os.path.join(args.out, "figure_nod.blend"))
 
 
 main()

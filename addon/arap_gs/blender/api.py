@@ -13,6 +13,7 @@ object's local frame (the file's axes), where the engine works.
 Errors are ValueError (bad input, with what to do) or OSError (files).
 """
 
+import dataclasses
 import os
 
 import numpy as np
@@ -373,3 +374,191 @@ def refine(splat, cameras="ORBIT", progress=None, **settings):
         raise Cancelled("refinement cancelled; the splat is unchanged")
     so.write_refined(splat, job.result)
     return job.report
+
+
+# --- the timeline (blender/timeline.py; docs/blender.md, "Animated handles") -------------------
+
+
+def animate(splat, on=True):
+    """Switches Animate: every frame then shows the deformation its handles give there."""
+    splat = _splat(splat)
+    so.settings(splat).animate = bool(on)
+    return splat
+
+
+def scene_frames(scene=None, step=1):
+    """The frames of the scene's frame range (its start to end, both included) every ``step``."""
+    from ..bridge.timeline import frame_range
+
+    scene = scene or _context().scene
+    return frame_range(scene.frame_start, scene.frame_end, int(step))
+
+
+def frame_recipes(splat, frames):
+    """{frame: recipe dict} of the splat's handles at each of ``frames`` (the frames are set one by one
+    with the timeline's deformation held off, then the current frame is set back)."""
+    from . import timeline
+    from .adapter import edit
+
+    splat = _splat(splat)
+    scene = _context().scene
+    current, subframe = scene.frame_current, scene.frame_subframe
+    recipes = {}
+    with timeline.frames_set_by_the_addon():
+        try:
+            for frame in frames:
+                scene.frame_set(int(frame))
+                recipes[int(frame)] = edit.recipe_of(splat, _context().evaluated_depsgraph_get())[0]
+        finally:
+            scene.frame_set(current, subframe=subframe)
+    return recipes
+
+
+def track(splat, frames=None):
+    """The splat's animated edit as an :class:`arap_gs.animation.Track`: its rest scene's hash, the edit,
+    and every drag handle's transform at each of ``frames`` (default: the scene's frame range)."""
+    from ..animation import Track, scene_sha256
+    from .adapter import edit
+
+    splat = _splat(splat)
+    frames = scene_frames() if frames is None else [int(f) for f in frames]
+    rest = edit.rest_scene(splat)
+    return Track.from_recipes(frame_recipes(splat, frames), scene_sha256(rest), scene_count=rest.count,
+                              source=splat.name)
+
+
+def write_track(splat, filepath, frames=None):
+    """Writes the splat's track (see :func:`track`) to ``filepath``, for ``python3 -m arap_gs animate``."""
+    filepath = bpy_path(filepath)
+    track(splat, frames).save(filepath)
+    return filepath
+
+
+def bake_folder(splat):
+    """Where the splat's bake lives: its Bake Folder, or beside the saved .blend. ValueError when the
+    .blend is not saved and no folder is set."""
+    from ..bridge.timeline import default_bake_folder
+    from . import timeline
+
+    splat = _splat(splat)
+    folder = timeline.bake_folder(splat)
+    if folder is None:
+        default_bake_folder("", splat.name)  # raises the message that says what to do
+    return folder
+
+
+def bake_session(splat, frames=None, folder=None):
+    """A prepared bake (:class:`arap_gs.animation.BakeSession`) of ``frames`` (default: the scene's range
+    at the splat's Bake step) into ``folder`` (default :func:`bake_folder`): what the Bake operator runs
+    a frame at a time. Reads the handles of every frame now (on the main thread)."""
+    from ..animation import BakeSession
+    from . import timeline
+    from .adapter import edit
+
+    splat = _editable(_splat(splat))
+    if folder is not None:
+        so.settings(splat).bake_folder = os.fspath(folder)
+    folder = bake_folder(splat)
+    frames = scene_frames(step=so.settings(splat).bake_step) if frames is None else [int(f) for f in frames]
+    session = BakeSession(edit.rest_scene(splat), track(splat, frames), folder, check_scene=False)
+    timeline.drop(splat.name)
+    return session
+
+
+def bake(splat, frames=None, folder=None, progress=None):
+    """Bakes the splat's animated edit: every frame solved exactly into its bake cache, for playback and
+    export without solving. Frames baked already for the same handles stay (a bake resumes);
+    ``progress(done, total)`` returning True stops after the current frame. Returns a summary dict."""
+    import time
+
+    session = bake_session(splat, frames, folder)
+    todo = session.todo
+    t0 = time.perf_counter()
+    done = 0
+    for frame in todo:
+        session.bake_frame(frame)
+        done += 1
+        if progress is not None and progress(done, len(todo)):
+            break
+    _show_current_frame(splat)
+    return {"folder": session.cache.folder, "frames": len(session.track.frames), "baked": done,
+            "kept": len(session.track.frames) - len(todo), "seconds": round(time.perf_counter() - t0, 3),
+            "bytes": session.cache.size_bytes()}
+
+
+def bake_status(splat, frames=None):
+    """The bake as the panel reports it: {"folder", "bytes", "frames" (baked frame numbers), and, against
+    the handles of ``frames`` (default the scene's range at the Bake step; reading them sets each frame),
+    "complete", "outdated", "missing", "stale" (reasons nothing can be used)}."""
+    from . import timeline
+
+    splat = _splat(splat)
+    cache = timeline.bake_cache(splat)
+    if cache is None:
+        return {"folder": timeline.bake_folder(splat), "bytes": 0, "frames": [], "complete": [], "outdated": [],
+                "missing": None, "stale": ["nothing is baked"]}
+    status = cache.status(track(splat, frames if frames is not None else
+                                scene_frames(step=so.settings(splat).bake_step)))
+    return {"folder": cache.folder, "bytes": cache.size_bytes(), "frames": cache.frames(), **status}
+
+
+def free_bake(splat):
+    """Removes the splat's bake cache (its files only); returns the bytes freed."""
+    from . import timeline
+
+    splat = _splat(splat)
+    cache = timeline.bake_cache(splat)
+    freed = cache.free() if cache is not None else 0
+    timeline.drop(splat.name)
+    _show_current_frame(splat)
+    return freed
+
+
+def _show_current_frame(splat):
+    from . import timeline
+
+    if so.settings(splat).animate:
+        timeline.show_frame(splat, _context().scene.frame_current)
+
+
+def export_sequence(splat, filepath, frames=None, settings=None, track_path=True, **options):
+    """Writes the splat at each of ``frames`` (default the scene's range) as numbered files: ``filepath``
+    with ``####`` (or a number before the extension: ``walk_0001.ply``) replaced by the frame number,
+    zero-padded to the #s (``walk.ply`` becomes ``walk_####.ply``). Each frame is shown exactly (or read
+    from the bake), exported as :func:`export_splats` does (world transform baked, any format). With
+    ``track_path`` the track is written beside, ``<name>.track.json`` (True) or at that path, for the
+    CLI's ``animate``. Returns the list of files written."""
+    from ..animation import frame_path
+    from ..bridge.timeline import sequence_pattern
+    from . import timeline
+
+    splat = _splat(splat)
+    frames = scene_frames() if frames is None else [int(f) for f in frames]
+    pattern = sequence_pattern(bpy_path(filepath))
+    scene = _context().scene
+    current, subframe = scene.frame_current, scene.frame_subframe
+    written = []
+    try:
+        for frame in frames:
+            with timeline.frames_set_by_the_addon():
+                scene.frame_set(frame)
+            timeline.show_frame(splat, frame, _context().evaluated_depsgraph_get())
+            out = frame_path(pattern, frame)
+            if settings is not None:
+                written.append(export_splats(splat, out, settings=dataclasses.replace(settings, filepath=out)))
+            else:
+                written.append(export_splats(splat, out, **options))
+    finally:
+        scene.frame_set(current, subframe=subframe)
+    if track_path:
+        path = track_path if isinstance(track_path, (str, os.PathLike)) else \
+            sequence_track_path(pattern)
+        write_track(splat, path, frames)
+    return written
+
+
+def sequence_track_path(pattern):
+    """Where a sequence's track goes: ``frames/walk_####.ply`` -> ``frames/walk.track.json``."""
+    folder, _, name = pattern.replace("\\", "/").rpartition("/")
+    stem = name.split("#")[0].rstrip("_-. ") or "sequence"
+    return (folder + "/" if folder else "") + stem + ".track.json"

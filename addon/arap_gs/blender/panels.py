@@ -142,6 +142,48 @@ class ARAPGS_PT_edit(SplatSubpanel, bpy.types.Panel):
         draw_report(layout, context, s.last_report, so.has_rest_copies(splat))
 
 
+class ARAPGS_PT_animation(SplatSubpanel, bpy.types.Panel):
+    bl_idname = "ARAPGS_PT_animation"
+    bl_label = "Animation"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw_splat(self, layout, context, splat):
+        from ..bridge.timeline import format_bytes
+        from . import timeline
+        from .ui_state import BAKE_STATES, FRAME_SHOWN
+
+        s = so.settings(splat)
+        layout.prop(s, "animate", icon="PLAY", toggle=True)
+        shown = FRAME_SHOWN.get(splat.name)
+        if s.animate and shown is not None:
+            frame, source, seconds = shown
+            draw_label(layout, context, f"Frame {frame}: {source.lower()}, {1000 * seconds:.0f} ms", icon="TIME")
+        scene = context.scene
+        row = layout.row(align=True)
+        bake = BAKE_STATES.get(splat.name, {})
+        running = bake.get("state") == "running"
+        row.operator("arap_gs.bake", text="Baking... (Esc)" if running else "Bake Animation", icon="REC")
+        row.operator("arap_gs.free_bake", text="", icon="TRASH")
+        row = layout.row(align=True)
+        row.label(text=f"Frames {scene.frame_start}-{scene.frame_end}")
+        row.prop(s, "bake_step")
+        layout.prop(s, "bake_folder", text="")
+        if running:
+            draw_label(layout, context, bake.get("status", ""), icon="SORTTIME")
+        summary = timeline.bake_summary(splat)
+        if summary is None:
+            folder = timeline.bake_folder(splat)
+            draw_label(layout, context, "Not baked" if folder else "Not baked: save the .blend or pick a folder",
+                       icon="INFO")
+            return
+        box = layout.box()
+        draw_label(box, context, f"{summary['frames']} frames baked, {format_bytes(summary['bytes'])}",
+                   icon="FILE_CACHE")
+        draw_label(box, context, summary["folder"], icon="FILE_FOLDER")
+        for reason in summary["stale"]:
+            draw_label(box, context, f"Stale: {reason} (Bake again)", icon="ERROR")
+
+
 def draw_report(layout, context, text, edited):
     if not text:
         layout.label(text="Edited" if edited else "Not edited", icon="INFO")
@@ -154,4 +196,4 @@ def draw_report(layout, context, text, edited):
         draw_label(box, context, warning, icon="ERROR")
 
 
-CLASSES = (ARAPGS_PT_main, ARAPGS_PT_handles, ARAPGS_PT_edit)
+CLASSES = (ARAPGS_PT_main, ARAPGS_PT_handles, ARAPGS_PT_edit, ARAPGS_PT_animation)

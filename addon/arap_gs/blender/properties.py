@@ -26,6 +26,16 @@ def _edit_changed(self, context):
     splat_object.new_edit_token(self.id_data)
 
 
+def _animate_changed(self, context):
+    from . import timeline
+
+    timeline.animate_changed(self)
+    if self.animate and context is not None and context.scene is not None:
+        # Frames are deformed in the frame handler; a render job runs it in its own thread, while
+        # the interface could change the same data: lock the interface while rendering.
+        context.scene.render.use_lock_interface = True
+
+
 def _get_live(self):
     from . import live
 
@@ -111,6 +121,20 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
                        "A mode of the session: not saved in the file, not changed by Undo",
                        get=forward(__name__, "_get_live", 1), set=forward(__name__, "_set_live"))
     last_report: StringProperty(name="Last Report", description="Summary of the last deformation (JSON)")
+    # The timeline (blender/timeline.py)
+    animate: BoolProperty(
+        name="Animate", description="Every frame shows the deformation its handles give (keyframes, drivers, "
+        "constraints, bones): exact on a frame change, coarse while the timeline plays, from the bake when it "
+        "holds the frame. Turns on by itself when a handle is animated; renders lock the interface",
+        default=False, update=forward(__name__, "_animate_changed"))
+    animate_auto: BoolProperty(
+        name="Animate Automatically", description="Animate turns on when a handle becomes animated (off once "
+        "the artist switches Animate)", default=True, options={"HIDDEN"})
+    bake_folder: StringProperty(
+        name="Bake Folder", description="Where Bake Animation keeps the frames (empty: beside the .blend, "
+        "<file>_<object>.arapgs_bake)", subtype="DIR_PATH")
+    bake_step: IntProperty(name="Step", description="Bake every this many frames of the scene's frame range",
+                           default=1, min=1, soft_max=10)
     # Read-only and not stored (a getter only): how far a running Refine is. Drawn as a slider it is
     # the progress bar of Blender versions without UILayout.progress (below 4.0).
     refine_progress: FloatProperty(name="Refine Progress", description="How far the running Refine of this "

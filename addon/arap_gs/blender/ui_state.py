@@ -25,6 +25,14 @@ def refusal_while_refining(name):
 # names of the splat objects in Live mode: a mode of the session, so Undo never switches it
 LIVE_OBJECTS = set()
 
+# splat object name -> (frame, how it was shown: bridge.timeline BAKED / COARSE / EXACT, seconds) of the
+# last frame the timeline showed (blender/timeline.py)
+FRAME_SHOWN = {}
+
+# splat object name -> the state of a Bake that runs or ran: {"state": "running" | "finished" |
+# "cancelled" | "failed", "done", "total", "elapsed", "message"} (operators/bake.py)
+BAKE_STATES = {}
+
 # splat object name -> {"state": what the last live tick did ("starting", "live", "releasing",
 # "full", "failed"), "steps": times of the recent live steps, "message": the failure}
 LIVE_STATUS = {}

@@ -25,10 +25,11 @@ def region(obj):
     return (tuple(s.region_min), tuple(s.region_max)) if s.use_region else None
 
 
-def recipe_of(obj):
-    """(recipe dict in the splat's local frame, warnings) from the stored parameters and handles."""
+def recipe_of(obj, depsgraph=None):
+    """(recipe dict in the splat's local frame, warnings) from the stored parameters and handles
+    (the handles as evaluated in ``depsgraph`` when given: a render job's frame)."""
     so.record(obj)
-    entries, warnings = ah.recipe_handles(obj)
+    entries, warnings = ah.recipe_handles(obj, depsgraph)
     return br.build_recipe(edit_parameters(obj), entries, region(obj)), warnings
 
 

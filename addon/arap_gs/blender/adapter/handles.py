@@ -1,8 +1,11 @@
 """Handle empties of a splat object.
 
-Handles are empties *parented* to their splat object, so they follow it when the
+Handles are empties made *parented* to their splat object, so they follow it when the
 object is moved and are listed under it in the Outliner; moving a splat object
-therefore never deforms it. The parent inverse is the splat's placement when the
+therefore never deforms it. A handle stays the splat's (``arap_gs_handle.splat``) when
+the artist parents it to something else: a bone of an armature, another empty, a path
+(handles are found by that pointer, not by parenting), and any constraint, driver or
+keyframe may move it. The parent inverse is the splat's placement when the
 handle is made (as Ctrl-P > Object does), so a handle's Location, Rotation and
 Scale in the sidebar read in world axes and units, not in the file's frame: a
 splat imported Y-down still has its handles move up along Z. Every computation
@@ -33,14 +36,22 @@ def is_handle_of(empty, splat):
 
 
 def handles_of(splat):
-    """The handle empties of a splat object, by name."""
-    return sorted((o for o in splat.children if is_handle_of(o, splat)), key=lambda o: o.name)
+    """The handle empties of a splat object (whatever they are parented to), by name."""
+    return sorted((o for o in bpy.data.objects if o.type == "EMPTY" and is_handle_of(o, splat)),
+                  key=lambda o: o.name)
 
 
-def local_matrix(splat, empty):
-    """The empty's current transform in the splat's local frame."""
-    return np.linalg.inv(np.array(splat.matrix_world, dtype=np.float64)) @ np.array(empty.matrix_world,
-                                                                                      dtype=np.float64)
+def world_matrix(obj, depsgraph=None):
+    """(4, 4) world matrix of ``obj``: as evaluated in ``depsgraph`` (a render job's frame, which the
+    original objects do not show), or the object's own."""
+    if depsgraph is not None:
+        obj = obj.evaluated_get(depsgraph)
+    return np.array(obj.matrix_world, dtype=np.float64)
+
+
+def local_matrix(splat, empty, depsgraph=None):
+    """The empty's current transform in the splat's local frame (evaluated in ``depsgraph`` if given)."""
+    return np.linalg.inv(world_matrix(splat, depsgraph)) @ world_matrix(empty, depsgraph)
 
 
 def rest_matrix(empty):
@@ -107,13 +118,14 @@ def move_to_rest(empty):
     empty.matrix_world = Matrix(world.tolist())
 
 
-def recipe_handles(splat):
-    """(recipe handle dicts in the splat frame, warnings) of every handle of ``splat``."""
+def recipe_handles(splat, depsgraph=None):
+    """(recipe handle dicts in the splat frame, warnings) of every handle of ``splat``, where the
+    handles are now (or in ``depsgraph``'s evaluation: a frame of a render job)."""
     entries, warnings = [], []
     for empty in handles_of(splat):
         s = handle_settings(empty)
-        entry, w = bh.handle_entry(s.kind.lower(), rest_matrix(empty), local_matrix(splat, empty), radius(empty),
-                                   name=empty.name)
+        entry, w = bh.handle_entry(s.kind.lower(), rest_matrix(empty), local_matrix(splat, empty, depsgraph),
+                                   radius(empty), name=empty.name)
         entries.append(entry)
         warnings += [f"{empty.name}: {m}" for m in w]
     return entries, warnings

@@ -123,6 +123,10 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     overwrite_source: BoolProperty(
         name="Overwrite Source",
         description="Allow replacing the file this splat was imported from", default=False)
+    frame_range: BoolProperty(
+        name="Frame Range", description="Write every frame of the scene's range as numbered files "
+        "(NAME_0001.ply ...), each frame's deformation, and the track beside them (NAME.track.json, for "
+        "python3 -m arap_gs animate)", default=False)
 
     @classmethod
     def poll(cls, context):
@@ -154,6 +158,10 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
         elif chosen == "spz":
             layout.prop(self, "spz_version")
         layout.prop(self, "overwrite_source")
+        layout.prop(self, "frame_range")
+        if self.frame_range:
+            scene = context.scene
+            layout.label(text=f"Frames {scene.frame_start}-{scene.frame_end}")
 
     def execute(self, context):
         try:
@@ -163,10 +171,14 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
                                       file_format=format_of_name(filepath),
                                       sh_degree=-1 if self.sh_degree == "KEEP" else int(self.sh_degree),
                                       spz_version=int(self.spz_version))
-            api.export_ply(active_splat(context), settings.filepath, settings)
+            if self.frame_range:
+                written = api.export_sequence(active_splat(context), settings.filepath, settings=settings)
+            else:
+                written = [api.export_ply(active_splat(context), settings.filepath, settings)]
         except USER_ERRORS as exc:
             return report_failure(self, exc)
-        self.report({"INFO"}, f"Wrote {settings.filepath}")
+        self.report({"INFO"}, f"Wrote {written[0]}" if len(written) == 1 else
+                    f"Wrote {len(written)} frames: {written[0]} ... {written[-1]}")
         return {"FINISHED"}
 
 
