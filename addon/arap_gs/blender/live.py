@@ -27,6 +27,7 @@ from bpy.app.handlers import persistent
 
 from ..bridge.callback_forwarding import forward
 from ..bridge import live_status
+from ..bridge.live_preview import LIVE_ITERATIONS, LIVE_NODES, live_recipe  # noqa: F401 (also live.*)
 from ..bridge.live_release import ReleaseClock
 from ..bridge.live_status import StepRate
 from . import live_watch, ui_state
@@ -34,16 +35,7 @@ from .adapter import edit
 from .adapter import splat_object as so
 from .preferences import preferences
 
-LIVE_NODES, LIVE_ITERATIONS = 4096, 4
 _DEFAULT_INTERVAL, _DEFAULT_SETTLE = 0.05, 0.3
-
-
-def live_recipe(recipe, live_nodes, live_iterations):
-    """The recipe a live preview solves: at most ``live_nodes`` nodes and ``live_iterations`` iterations."""
-    coarse = dict(recipe)
-    coarse["nodes"] = min(int(recipe["nodes"]), int(live_nodes))
-    coarse["iterations"] = min(int(recipe["iterations"]), int(live_iterations))
-    return coarse
 
 
 class LiveSolver:

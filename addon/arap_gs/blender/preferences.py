@@ -19,8 +19,9 @@ class ARAPGS_Preferences(bpy.types.AddonPreferences):
                                  description="Seconds between live re-solves while a handle moves",
                                  default=0.05, min=0.01, max=1.0, subtype="TIME", unit="TIME")
     live_nodes: IntProperty(
-        name="Live Nodes", description="At most this many nodes in the live preview while a handle moves "
-        "(the release solves with the edit's own node count)", default=4096, min=16, soft_max=65536)
+        name="Live Nodes", description="At most this many nodes in the live preview while a handle moves; "
+        "as many as the edit's own (16384 by default) make the preview's nodes the release's, so that the "
+        "release changes little; fewer are faster", default=16384, min=16, soft_max=65536)
     live_iterations: IntProperty(
         name="Live Iterations", description="ARAP iterations per live preview step (the release uses the edit's)",
         default=4, min=1, max=100)
