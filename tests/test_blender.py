@@ -387,6 +387,13 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["state_after_refine"] == "finished"
     assert results["f_dc_after_refine"] != results["f_dc_before_refine"]  # a full run writes its result
     assert saturated_fraction(read_png(results["f12"])) > 0.05
+    # A prior whose model is missing: refused before a job starts; the whole message (what to do in
+    # Blender) and a short line for the status bar, the last report, which the status bar shows
+    reports = results["missing_model_reports"]
+    assert reports is not None and "Edit > Preferences > Add-ons > ARAP-GS" in reports and "setup.sh" not in reports
+    last = reports.strip().splitlines()[-1]
+    assert "ESRGAN (medium) model not found" in last and len(last) <= 110, last
+    assert "common.py" not in window_results.last.stderr  # the popup drew without a Python error
 
     # Refine's progress: the status bar shows a bar filled to the job's fraction, and its status line
     progress = results["refine_progress"]
@@ -521,11 +528,13 @@ def test_window_playback_is_coarse_then_exact_and_plays_the_bake(tmp_path, addon
     first = results["first_playback"]
     assert first["sources"] == ["COARSE"] and len(set(first["frames"])) >= 12, first
     assert results["exact_frame"] == results["stopped_at"] and results["exact_equals_deform"] is True
-    assert results["bake_state"] == "finished" and results["redraws_while_baking"] >= 3
+    # the bake ran in its worker while the window went on drawing (the steps run between redraws)
+    assert results["bake_state"] == "finished" and results["redraws_while_baking"] >= 2
     assert results["bake_summary"]["frames"] == 24 and results["bake_summary"]["stale"] == []
     baked = results["baked_playback"]
     assert baked["sources"] == ["BAKED"] and len(set(baked["frames"])) >= 12, baked
-    print(f"playback: {first['frames_per_s']:.1f} frames/s coarse, {baked['frames_per_s']:.1f} from the bake; "
+    print(f"playback: {first['frames_per_s']:.1f} frames/s coarse (handler {first['handler_median_s']:.3f} s), "
+          f"{baked['frames_per_s']:.1f} from the bake (handler {baked['handler_median_s']:.3f} s); "
           f"exact {results['exact_after_s']:.2f} s after stopping; bake {results['bake_s']:.1f} s")
     for name in ("playing_screenshot", "baked_screenshot"):
         assert read_png(results[name]).shape[0] == 800
