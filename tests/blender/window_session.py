@@ -182,6 +182,34 @@ def wait_refined():
     return True
 
 
+def refine_with_a_missing_model():
+    """Refine with a prior whose model no folder holds: refused at once, a short line in the status
+    bar and the whole message in a popup."""
+    window, area, regions = view3d()
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    empty = os.path.join(OUT, "no_models")
+    os.makedirs(empty, exist_ok=True)
+    prefs.prior, prefs.model_cache = "esrgan:medium", empty
+    x, y = regions["WINDOW"].x + 300, regions["WINDOW"].y + 300
+    window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=x, y=y)
+    with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
+        try:  # an operator called from Python raises its error reports
+            bpy.ops.arap_gs.refine("INVOKE_DEFAULT", cameras="ORBIT")
+            RESULTS["missing_model_reports"] = None
+        except RuntimeError as exc:
+            RESULTS["missing_model_reports"] = str(exc)
+
+
+def missing_model_screenshot():
+    RESULTS["missing_model_screenshot"] = screenshot(os.path.join(OUT, "missing_model.png"))
+    prefs = bpy.context.preferences.addons["arap_gs"].preferences
+    prefs.property_unset("prior")
+    prefs.property_unset("model_cache")
+    window = bpy.context.window_manager.windows[0]
+    window.event_simulate(type="ESC", value="PRESS", x=300, y=300)  # closes the popup
+    window.event_simulate(type="ESC", value="RELEASE", x=300, y=300)
+
+
 def start_f12():
     window, area, regions = view3d()
     bpy.context.scene.render.resolution_percentage = 50
@@ -201,7 +229,8 @@ def finish_f12():
 STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, sidebar_screenshot), (0.5, front_orthographic_view),
          (4.0, ortho_screenshot), (0.5, hide_splats), (2.0, nothing_to_draw_screenshot), (2.0, deform_and_undo),
          (0.5, start_refine_then_escape), (0.5, refine_progress_screenshot), (0.2, press_escape),
-         (1.0, check_escape_restored), (0.5, start_refine_to_the_end), (0.5, wait_refined), (0.5, start_f12),
+         (1.0, check_escape_restored), (0.5, start_refine_to_the_end), (0.5, wait_refined),
+         (0.2, refine_with_a_missing_model), (0.5, missing_model_screenshot), (0.5, start_f12),
          (0.5, finish_f12)] + window_file_browser.make_steps(RESULTS, OUT)
 
 

@@ -103,7 +103,8 @@ def missing_model(spec, folders):
         what = (f"In Blender: Edit > Preferences > Add-ons > ARAP-GS > Image Prior: choose ESRGAN (slim), which "
                 f"the add-on carries, or None; or get {SOURCES[spec]}, and set Model Cache there to the folder "
                 f"that holds it.")
-    message = f"Refine: the image prior {label} needs {needed}, which none of these folders holds: {looked}. {what}"
+    message = (f"Refine: the image prior {label} needs {needed}, which no folder the add-on looks in holds. "
+               f"{what} (Looked in: {looked}.)")
     return PriorModelMissing(message, f"Refine: {label} model not found (details: Info editor)")
 
 
