@@ -283,3 +283,49 @@ def test_blenders_own_spz_importer_reads_our_files(fresh, data, tmp_path, addon,
     base = sd.attribute(theirs, "radiance:base", 4)
     np.testing.assert_allclose(base[:, 3], 1 / (1 + np.exp(-scene.opacity.astype(np.float64))), atol=1e-6)
     np.testing.assert_allclose(base[:, :3], scene.f_dc, atol=1e-6)
+
+
+@pytest.mark.parametrize("engine", ["BLENDER_WORKBENCH", "CYCLES", "BLENDER_EEVEE"])
+def test_animated_native_splat_renders_each_frame_with_blenders_engines(fresh, data, addon, tmp_path, engine):
+    """A render of frames (what Ctrl+F12 and `blender -b FILE -a` do) with Blender's own engines shows
+    each frame's deformation of a native splat: the frames differ where the drag moved the splat, and
+    the animation's frame is the still render of that frame set by hand."""
+    from arap_gs.blender import api
+
+    obj = api.import_ply(data(PLAYBOT), axis="Y_DOWN")
+    obj.arap_gs.nodes = 800
+    p = addon.load_ply(data(PLAYBOT)).means
+    top = obj.matrix_world @ Vector([float(v) for v in p[np.argmin(p[:, 1])]])
+    api.add_handle(obj, "ANCHOR", location=tuple(obj.matrix_world @ Vector([float(v) for v in p[np.argmax(p[:, 1])]])),
+                   radius=0.4)
+    drag = api.add_handle(obj, "DRAG", at="NEAREST", location=tuple(top), radius=0.4)
+    drag.keyframe_insert("location", frame=1)
+    drag.location.x += 0.35
+    drag.keyframe_insert("location", frame=2)
+    scene = bpy.context.scene
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(camera)
+    camera.location, camera.rotation_euler = (0.0, -4.0, 0.3), (math.radians(90), 0, 0)
+    scene.camera = camera
+    scene.render.engine = engine
+    if engine == "CYCLES":
+        scene.cycles.device, scene.cycles.samples, scene.cycles.seed = "CPU", 8, 0
+    scene.render.resolution_x, scene.render.resolution_y = 40, 30
+    scene.render.image_settings.file_format = "PNG"
+    scene.frame_start, scene.frame_end = 1, 2
+    scene.render.filepath = str(tmp_path / "anim_####")
+    assert bpy.ops.render.render(animation=True) == {"FINISHED"}
+    scene.frame_set(2)
+    scene.render.filepath = str(tmp_path / "still.png")
+    assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
+
+    def pixels(name):
+        image = bpy.data.images.load(str(tmp_path / name))
+        values = np.array(image.pixels[:], dtype=np.float32).reshape(30, 40, -1)[..., :3]
+        bpy.data.images.remove(image)
+        return values
+
+    first, second, still = pixels("anim_0001.png"), pixels("anim_0002.png"), pixels("still.png")
+    assert np.abs(first - second).max() > 0.2, "the frames do not differ: the render did not deform frame 2"
+    # the animation's frame 2 is the still of frame 2 (to the engine's own noise), far from frame 1
+    assert np.abs(second - still).mean() < 0.2 * np.abs(first - second).mean()
