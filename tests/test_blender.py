@@ -394,6 +394,8 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     last = reports.strip().splitlines()[-1]
     assert "ESRGAN (medium) model not found" in last and len(last) <= 110, last
     assert "common.py" not in window_results.last.stderr  # the popup drew without a Python error
+    status = read_png(results["missing_model_screenshot"])[-results["refine_progress"]["status_bar"][3]:, :700, :3]
+    assert (status.max(axis=2) > 170).sum() > 200  # the key-invoked Refine's last report in the status bar
 
     # Refine's progress: the status bar shows a bar filled to the job's fraction, and its status line
     progress = results["refine_progress"]
@@ -528,9 +530,15 @@ def test_window_playback_is_coarse_then_exact_and_plays_the_bake(tmp_path, addon
     first = results["first_playback"]
     assert first["sources"] == ["COARSE"] and len(set(first["frames"])) >= 12, first
     assert results["exact_frame"] == results["stopped_at"] and results["exact_equals_deform"] is True
-    # the bake ran in its worker while the window went on drawing (the steps run between redraws)
-    assert results["bake_state"] == "finished" and results["redraws_while_baking"] >= 2
-    assert results["bake_summary"]["frames"] == 24 and results["bake_summary"]["stale"] == []
+    cancelled = results["cancelled_bake"]  # Esc: stopped after a frame, whole frames only, then resumed
+    assert cancelled["state"] == "cancelled" and cancelled["done"] < cancelled["total"] == 240, cancelled
+    frames = [f for f in cancelled["files"] if f.startswith("frame_")]
+    assert len(frames) == cancelled["done"] and all(f.endswith(".bin") for f in frames), cancelled["files"]
+    assert results["resumed_bake_total"] == 24 - min(cancelled["done"], 24)
+    # (the Esc above reached the bake while its worker ran: the window handled events meanwhile)
+    assert results["bake_state"] == "finished"
+    # frames 1-24, and those past 24 that the long cancelled bake finished (still valid for that range)
+    assert results["bake_summary"]["frames"] == max(24, cancelled["done"]) and results["bake_summary"]["stale"] == []
     baked = results["baked_playback"]
     assert baked["sources"] == ["BAKED"] and len(set(baked["frames"])) >= 12, baked
     print(f"playback: {first['frames_per_s']:.1f} frames/s coarse (handler {first['handler_median_s']:.3f} s), "

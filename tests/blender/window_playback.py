@@ -140,8 +140,36 @@ def exact_after_stop():
     return True
 
 
-def bake():
+def bake_then_escape():
+    """Bake Animation started as the button starts it, then Esc pressed at once: it stops after the
+    frame it is solving, keeps the finished frames whole, and leaves no temporary file. The frame range
+    is made long (240 frames) so that Esc reaches the bake while it runs."""
+    bpy.context.scene.frame_end = 240
     assert in_view(lambda: bpy.ops.arap_gs.bake("INVOKE_DEFAULT"), "Figure") == {"RUNNING_MODAL"}
+    window = view3d()[0]
+    window.event_simulate(type="ESC", value="PRESS")
+    return True
+
+
+def bake_cancelled():
+    from arap_gs.blender.ui_state import BAKE_STATES
+
+    state = BAKE_STATES.get("Figure", {})
+    if state.get("state") == "running":
+        return False
+    folder = os.path.join(OUT, "bake")
+    RESULTS["cancelled_bake"] = {"state": state.get("state"), "done": state.get("done"),
+                                 "total": state.get("total"),
+                                 "files": sorted(os.listdir(folder)) if os.path.isdir(folder) else []}
+    return True
+
+
+def bake():
+    bpy.context.scene.frame_end = 24
+    assert in_view(lambda: bpy.ops.arap_gs.bake("INVOKE_DEFAULT"), "Figure") == {"RUNNING_MODAL"}
+    from arap_gs.blender.ui_state import BAKE_STATES
+
+    RESULTS["resumed_bake_total"] = BAKE_STATES["Figure"]["total"]
     RESULTS["bake_started"] = time.monotonic()
     RESULTS["redraws_while_baking"] = 0
     return True
@@ -180,5 +208,6 @@ def stop_second():
 
 run_steps([(0.5, setup), (0.2, open_animation_panel), (0.3, sidebar_tab),
            (0.3, scroll_to_animation_panel), (0.5, play), (0.0, until_frames(12)), (0.0, shot_playing),
-           (0.0, stop), (0.0, exact_after_stop), (0.2, bake), (0.0, bake_finished), (0.3, play),
+           (0.0, stop), (0.0, exact_after_stop),
+           (0.2, bake_then_escape), (0.0, bake_cancelled), (0.2, bake), (0.0, bake_finished), (0.3, play),
            (0.0, until_frames(12)), (0.0, shot_baked), (0.0, stop_second)], RESULTS, OUT)
