@@ -18,6 +18,7 @@ as evaluated there (a render job's own depsgraph included) and writes the splat'
 Blender evaluates again before it draws or renders the frame.
 """
 
+import os
 import time
 
 import bpy
@@ -50,6 +51,7 @@ class FrameState:
         self._coarse_key = None
         self._sha256 = None
         self._baked = None
+        self._cache = None  # the BakeCache last read (its rows are read once)
         self.source = None  # how the frame shown now was made (bridge.timeline.BAKED, COARSE, EXACT)
 
     def matches(self, obj, recipe):
@@ -76,9 +78,22 @@ class FrameState:
             self._coarse_key = key
         return self._coarse
 
-    def read_baked(self, cache, frame):
-        self._baked = cache.read_frame(frame, self._baked)
-        return self._baked
+    def bake_cache(self, obj):
+        """The splat's bake cache, kept while its folder stays the same (None when nothing is baked)."""
+        folder = bake_folder(obj, must_exist=True)
+        if folder is None:
+            self._cache = None
+        elif self._cache is None or self._cache.folder != os.path.abspath(folder):
+            from ..animation import BakeCache
+
+            self._cache, self._baked = BakeCache(folder), None
+        return self._cache
+
+    def apply_baked(self, cache, frame):
+        """The baked frame written into ``out`` (one read buffer, made by the first frame read)."""
+        if self._baked is None:
+            self._baked = cache.read_frame(frame)
+        cache.apply_frame(frame, self.out, self._baked)
 
 
 _STATES = {}     # splat object name -> FrameState
@@ -206,8 +221,6 @@ def bake_cache(obj):
 def bake_folder(obj, must_exist=False):
     """The folder the splat's bake lives in: the one the artist picked, else beside the .blend
     (None when the .blend is not saved, or, with ``must_exist``, when nothing is baked there)."""
-    import os
-
     s = so.settings(obj)
     if s.bake_folder:
         folder = bpy.path.abspath(s.bake_folder)
@@ -228,8 +241,6 @@ def bake_summary(obj):
     """What the panel shows of the splat's bake: None when nothing is baked, else {"folder", "frames"
     (how many are baked), "bytes", "stale": why no frame can serve the edit now (only known once the
     timeline has shown a frame of it; [] otherwise or when none)}."""
-    import os
-
     cache = bake_cache(obj)
     if cache is None:
         return None
@@ -264,12 +275,12 @@ def show_frame(obj, frame, depsgraph=None, playing=False):
     plays (a coarse solve will do)."""
     recipe, _warnings = edit.recipe_of(obj, depsgraph)
     state = state_for(obj, recipe)
-    cache = bake_cache(obj)
+    cache = state.bake_cache(obj)
     baked = cache is not None and cache.holds(frame, recipe, state.sha256)
     source = bt.frame_source(baked, playing)
     t0 = time.perf_counter()
     if source == bt.BAKED:
-        cache.apply_frame(frame, state.out, state.read_baked(cache, frame))
+        state.apply_baked(cache, frame)
         so.write_scene(obj, state.out, FRAME_FIELDS)
     elif source == bt.COARSE:
         from .live import _live_settings
