@@ -15,7 +15,6 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "bench" / "
 
 import animated  # noqa: E402
 import coherence  # noqa: E402
-import measure  # noqa: E402
 import scene_fit  # noqa: E402
 import skinning  # noqa: E402
 import views  # noqa: E402
@@ -111,6 +110,10 @@ def test_animated_steps_without_blender(tmp_path):
             assert animated.waist(rings, mesh["vertices"], ours["vertices"][-1]) > 0.3
         jumps = coherence.jump_ratios(ours["means"], handle)
         assert len(jumps["ratio"]) == 3 and 0 < max(jumps["ratio"]) < 3, jumps  # no popping in 30-degree steps
+        if name == "bend":  # the sub-frame sweep: its steps, and the same frames' jump where they coincide
+            sweep = animated.sweep_jumps(fit, mesh, name, {"frames": 4, "substeps": 1, "nodes": 128})
+            assert sweep["steps"] == 3 and sweep["recipe"]["iterations"] == 30
+            np.testing.assert_allclose(sweep["ratio"], jumps["ratio"], rtol=1e-12)
         joint = animated.joint_vertices(mesh, lbs["rig"], skinning.in_box(mesh["vertices"], recipes[1]["region"]))
         assert joint.any() and not joint[base].any()
         along = mesh["vertices"][joint, 2] - lbs["rig"]["joint"][2]

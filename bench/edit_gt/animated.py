@@ -14,13 +14,16 @@ Steps (docs/refinement.md, "Animated edits against the truth"):
               same solve (FrameSolver.deformer.transform_points)
   LBS         skinning.py: the anchor and the drag handle as bones, softmax-of-distance weights,
               means, covariances and SH skinned; the mesh skinned by the same weights too
-  truth       frame_truth.py: Blender (Cycles, CPU, emission only) renders every frame's deformed
-              mesh from 4 held-out views at 128 x 128, with two masks: the edited region and the joint
+  truth       frame_truth.py: Blender (Cycles, CPU, emission only, 128 samples) renders every frame's
+              deformed mesh from 4 of the held-out views at the fit's 256 x 256, with two masks: the
+              edited region and the joint; and the mesh skinned by LBS the same way
   measure     per frame, masked PSNR / SSIM of ours and of LBS against the truth (the region and the
-              joint); coherence.py: jump ratio and change ratio between consecutive frames
-  pictures    docs/images/edit_gt_anim_<edit>.png (every 4th frame: truth / ours / LBS, one view)
-              and docs/images/edit_gt_anim_<edit>_joint.png (the last frame at 384 x 384: truth,
-              ours, LBS, LBS's own truth, with 2x close-ups of the joint)
+              joint), LBS also against its own skinned mesh; coherence.py: jump ratio and change ratio
+              between consecutive frames, the jump ratio again at 4 solves per frame with the recipe's
+              30 iterations and run to convergence; the limb's waist (its thinnest ring against rest)
+  pictures    docs/images/edit_gt_anim_<edit>.png (every 4th frame and the last: truth / ours / LBS,
+              one view) and docs/images/edit_gt_anim_<edit>_joint.png (the last frame at 384 x 384:
+              truth, ours, LBS, LBS's own truth, with 2x close-ups of the joint)
 Everything Blender renders is cached in ~/.cache/arap_gs/edit_gt/ by a hash of its inputs.
 JSON: bench/results/edit_gt_animated.json (--quick: a small smoke into a temporary folder).
 """
@@ -56,10 +59,15 @@ from frame_truth import render_frames  # noqa: E402
 
 FINAL_DEGREES = {"bend": 90.0, "twist": 180.0}
 # The scene and fit are run.py's (FULL / QUICK), so both benchmarks share one cache.
-FULL = dict(still_benchmark.FULL, frames=24, views=(0, 2, 4, 6), view_size=128, truth_samples=64, detail_size=384,
-            dilation=2, strip_every=4)
-QUICK = dict(still_benchmark.QUICK, frames=5, views=(0, 1), view_size=48, truth_samples=8, detail_size=96,
-             dilation=1, strip_every=2)
+# The views are measured at the fit's own resolution (a splat fitted at 256 x 256 and rendered smaller
+# aliases where Blender's pixel filter does not: 128 x 128 cost about 12 dB at rest).
+FULL = dict(still_benchmark.FULL, frames=24, views=(0, 2, 4, 6), view_size=still_benchmark.FULL["size"],
+            truth_samples=still_benchmark.FULL["samples"], detail_size=384, dilation=measure.DILATION, strip_every=4,
+            substeps=4)
+QUICK = dict(still_benchmark.QUICK, frames=5, views=(0, 1), view_size=still_benchmark.QUICK["size"], truth_samples=8,
+             detail_size=96, dilation=1, strip_every=2, substeps=2)
+# The sub-frame sweep's second setting: iterations run to convergence (the edits' recipes stop at 30).
+CONVERGED = {"iterations": 300, "tolerance": 1e-7}
 JOINT_HALF_LENGTH = 1.0  # the joint's mask: the limb within this x its radius of the joint, along the axis
 
 
@@ -84,18 +92,20 @@ def solve_frames(fit, mesh, recipes, cameras):
     solver = FrameSolver(fit, track)
     precompute_s = time.perf_counter() - t0
     rest_vertices = np.ascontiguousarray(mesh["vertices"], np.float64)
-    out = {"renders": [], "means": [], "vertices": [], "solve_s": [], "precompute_s": precompute_s,
-           "rows": solver.rows}
+    out = {"renders": [], "means": [], "vertices": [], "solve_s": [], "iterations": [], "converged": [],
+           "precompute_s": precompute_s, "rows": solver.rows}
     scene = None
     for f in track.frames:
         t0 = time.perf_counter()
         scene = solver.deform(track.recipe(f))
         out["solve_s"].append(time.perf_counter() - t0)
+        report = solver.report()
+        out["iterations"].append(report["iterations"])
+        out["converged"].append(report["converged"])
         out["vertices"].append(solver.deformer.transform_points(rest_vertices))
         out["means"].append(scene.means[solver.rows].astype(np.float64))
         out["renders"].append(measure.renders_of(scene, cameras))
     out["last"] = scene
-    out["report"] = solver.report()
     return out
 
 
@@ -185,6 +195,31 @@ def per_frame(renders, truths, region, joint):
     return rows
 
 
+def sweep_jumps(fit, mesh, name, cfg, overrides=None):
+    """The jump ratio with cfg substeps solves per frame (solves only, no renders): whether the
+    frames' deformation is a continuous function of the handle's angle or only looks smooth at
+    24 frames. ``overrides`` change the recipes (CONVERGED). Keeps only the previous step."""
+    count = (cfg["frames"] - 1) * cfg["substeps"] + 1
+    degrees = frame_degrees(FINAL_DEGREES[name], count)
+    recipes = {f: dict(r, **(overrides or {})) for f, r in frame_recipes(name, mesh, cfg["nodes"], degrees).items()}
+    solver = FrameSolver(fit, Track.from_recipes(recipes, scene_sha256(fit), fit.count))
+    handle, _ = handle_motion(fit, recipes, solver.rows)
+    ratios, previous, unconverged = [], None, 0
+    t0 = time.perf_counter()
+    for i, f in enumerate(sorted(recipes)):
+        means = solver.deform(recipes[f]).means[solver.rows].astype(np.float64)
+        report = solver.report()
+        unconverged += not report["converged"]
+        if previous is not None:
+            jump = np.linalg.norm(means - previous, axis=1).max()
+            ratios.append(float(jump / np.linalg.norm(handle[i] - handle[i - 1], axis=1).max()))
+        previous = means
+    worst = int(np.argmax(ratios))
+    return dict(coherence.summary(ratios), substeps=cfg["substeps"], steps=len(ratios), ratio=ratios,
+                recipe={k: report["parameters"][k] for k in ("iterations", "tolerance")}, unconverged=unconverged,
+                max_between_degrees=[degrees[worst + 1], degrees[worst + 2]], seconds=time.perf_counter() - t0)
+
+
 def coherence_of(means, handle, renders, truths, region):
     jumps = coherence.jump_ratios(means, handle)
     change = coherence.change_ratios(renders, truths, region)
@@ -238,12 +273,14 @@ def run_edit(name, cfg, scene, fit, image_dir):
     region, joint_masks = masks_of(truth["masks"], rest["masks"][0], cfg["dilation"])
     lbs_region, lbs_joint = masks_of(lbs_truth["masks"], rest["masks"][0], cfg["dilation"])
     result = {
-        "final_degrees": FINAL_DEGREES[name], "frames": sorted(degrees), "degrees": [degrees[f] for f in sorted(degrees)],
+        "final_degrees": FINAL_DEGREES[name], "frames": sorted(degrees),
+        "degrees": [degrees[f] for f in sorted(degrees)],
         "recipe_last": recipes[max(recipes)], "region_gaussians": int(len(rows)), "handle_gaussians": handle_count,
         "moved_vertices": int(moved.sum()), "joint_vertices": int(joint.sum()),
         "lbs": {"joint": lbs["rig"]["joint"].tolist(), "tau": lbs["rig"]["tau"],
                 "segments": [[a.tolist(), b.tolist()] for a, b in lbs["rig"]["segments"]]},
-        "precompute_s": ours["precompute_s"], "solve_s": ours["solve_s"],
+        "precompute_s": ours["precompute_s"], "solve_s": ours["solve_s"], "iterations": ours["iterations"],
+        "converged": ours["converged"],
         "ours": per_frame(ours["renders"], truth["images"], region, joint_masks),
         "lbs_vs_truth": per_frame(lbs["renders"], truth["images"], region, joint_masks),
         "lbs_vs_own_mesh": per_frame(lbs["renders"], lbs_truth["images"], lbs_region, lbs_joint),
@@ -253,22 +290,41 @@ def run_edit(name, cfg, scene, fit, image_dir):
                       "lbs": coherence_of(lbs["means"], handle, lbs["renders"], lbs_truth["images"], lbs_region)},
         "truth_cache": [os.path.basename(x["path"]) for x in (rest, truth, lbs_truth)],
     }
+    result["coherence"]["ours_substeps"] = sweep_jumps(fit, mesh, name, cfg)
+    result["coherence"]["ours_substeps_converged"] = sweep_jumps(fit, mesh, name, cfg, CONVERGED)
+    for key in ("ours_substeps", "ours_substeps_converged"):
+        c = result["coherence"][key]
+        log(f"{name}: jump ratio at {c['substeps']} solves per frame ({c['recipe']}): max {c['max']:.2f} "
+            f"(between {c['max_between_degrees'][0]:.1f} and {c['max_between_degrees'][1]:.1f} degrees), "
+            f"median {c['median']:.2f}, {c['unconverged']} of {c['steps'] + 1} solves stopped at the cap, "
+            f"{c['seconds']:.0f} s")
     if image_dir:
-        result["pictures"] = pictures(name, cfg, scene, ours, lbs, truth, region, joint_masks, highlight, image_dir)
+        result["pictures"] = pictures(name, cfg, scene, ours, lbs, truth, region, highlight, image_dir)
     return result
 
 
-def pictures(name, cfg, scene, ours, lbs, truth, region, joint_masks, highlight, image_dir):
-    """The strip (every strip_every-th frame and the last, from the view seeing most of the region at
-    the last frame) and the joint at the last frame (the view seeing most of the joint), larger."""
+def covered_box(images, margin):
+    """(rows, cols) slices of the box holding every pixel that any image covers (not black), grown by margin."""
+    covered = np.any([im.max(axis=2) > 0.01 for im in images], axis=0)
+    ys, xs = np.nonzero(covered)
+    h, w = covered.shape
+    return (slice(max(0, ys.min() - margin), min(h, ys.max() + 1 + margin)),
+            slice(max(0, xs.min() - margin), min(w, xs.max() + 1 + margin)))
+
+
+def pictures(name, cfg, scene, ours, lbs, truth, region, highlight, image_dir):
+    """From the view seeing most of the edited region at the last frame (the limb in profile): the
+    strip (every strip_every-th frame and the last, cropped to what any of them covers) and the
+    joint at the last frame, larger."""
     n = len(truth["images"])
     picks = sorted(set(range(0, n, cfg["strip_every"])) | {n - 1})
     v = int(np.argmax([m.sum() for m in region[-1]]))
+    rows = [[truth["images"][f][v] for f in picks], [ours["renders"][f][v] for f in picks],
+            [lbs["renders"][f][v] for f in picks]]
+    crop = covered_box([im for row in rows for im in row], margin=6)
     strip_path = os.path.join(image_dir, f"edit_gt_anim_{name}.png")
-    write_strip(strip_path, [[truth["images"][f][v] for f in picks], [ours["renders"][f][v] for f in picks],
-                             [lbs["renders"][f][v] for f in picks]])
-    vj = int(np.argmax([m.sum() for m in joint_masks[-1]]))
-    held_index = cfg["views"][vj]
+    write_strip(strip_path, [[im[crop] for im in row] for row in rows])
+    held_index = cfg["views"][v]
     cam, cam_json = detail_files(scene, cfg, held_index)
     label = f"f{n:03d}"
     detail = render_frames(scene, f"{name}-arap-detail", [label], ours["vertices"][-1][None], highlight, cam_json,
@@ -283,7 +339,8 @@ def pictures(name, cfg, scene, ours, lbs, truth, region, joint_masks, highlight,
                                         ("LBS's own truth (the mesh skinned by the same weights)",
                                          detail_lbs["images"][0][0])], joint)
     return {"strip": {"path": os.path.relpath(strip_path, ROOT), "frames": [f + 1 for f in picks],
-                      "view": int(cfg["views"][v]), "rows": ["truth", "ours", "LBS"]},
+                      "view": int(held_index), "rows": ["truth", "ours", "LBS"],
+                      "crop": [[int(c.start), int(c.stop)] for c in crop]},
             "joint": {"path": os.path.relpath(joint_path, ROOT), "frame": n, "view": int(held_index),
                       "size": cfg["detail_size"], "columns": columns}}
 
@@ -302,6 +359,11 @@ def summarise(results):
         out[name]["coherence"] = {who: {"jump_ratio": r["coherence"][who]["jump_ratio"],
                                         "change_ratio": r["coherence"][who]["change_ratio"]}
                                   for who in ("ours", "lbs")}
+        for key in ("ours_substeps", "ours_substeps_converged"):
+            c = r["coherence"][key]
+            out[name]["coherence"][key] = {k: c[k] for k in ("max", "median", "max_between_degrees", "recipe",
+                                                             "unconverged", "steps")}
+        out[name]["waist_last"] = {who: r["waist"][who][-1] for who in ("ours", "lbs")}
     return out
 
 
@@ -310,8 +372,9 @@ def main():
     ap.add_argument("--quick", action="store_true", help="tiny sizes, 5 frames: a smoke of every step")
     ap.add_argument("--edits", default=",".join(FINAL_DEGREES))
     ap.add_argument("--frames", type=int, help="frames per edit (default 24; quick 5)")
-    ap.add_argument("--threads", type=int, default=0)
-    ap.add_argument("--out", help="JSON result (default bench/results/edit_gt_animated.json; quick: a temporary folder)")
+    ap.add_argument("--threads", type=int, default=0, help="threads of the fit, when it is not cached yet")
+    ap.add_argument("--out", help="JSON result (default bench/results/edit_gt_animated.json; "
+                                  "quick: a temporary folder)")
     ap.add_argument("--images", help="folder of the pictures (default docs/images; quick: beside --out)")
     args = ap.parse_args()
     cfg = dict(QUICK if args.quick else FULL)
@@ -367,6 +430,22 @@ def print_tables(results, cfg):
             c = r["coherence"][who]
             print(f"| {name} | {who} | {c['jump_ratio']['max']:.2f} | {c['jump_ratio']['median']:.2f} | "
                   f"{c['change_ratio']['max']:.2f} | {c['change_ratio']['median']:.2f} |")
+    print()
+    print("| edit | recipe | solves per frame | jump ratio max | between degrees | median | stopped at the cap |")
+    print("|---|---|---|---|---|---|---|")
+    for name, r in results.items():
+        for key in ("ours_substeps", "ours_substeps_converged"):
+            c = r["coherence"][key]
+            print(f"| {name} | {c['recipe']['iterations']} iterations, tolerance {c['recipe']['tolerance']:g} | "
+                  f"{c['substeps']} | {c['max']:.2f} | {c['max_between_degrees'][0]:.1f}-"
+                  f"{c['max_between_degrees'][1]:.1f} | {c['median']:.2f} | {c['unconverged']} of {c['steps'] + 1} |")
+    print()
+    print("| edit | waist ours (last frame) | waist LBS |")
+    print("|---|---|---|")
+    for name, r in results.items():
+        w = r["waist"]
+        fmt = lambda v: "n/a" if v is None else f"{v:.2f}"  # noqa: E731
+        print(f"| {name} | {fmt(w['ours'][-1])} | {fmt(w['lbs'][-1])} |")
 
 
 if __name__ == "__main__":
