@@ -4,7 +4,7 @@ status-bar messages are broken into lines (bridge/line_breaks.py)."""
 
 import pytest
 
-from arap_gs.bridge.line_breaks import STATUS_CHARS, fit_lines, status_line
+from arap_gs.bridge.line_breaks import STATUS_CHARS, fit_lines, report_lines, status_line
 from arap_gs.bridge.live_release import MAX_CYCLE, RELEASE_CYCLES, ReleaseClock
 from arap_gs.bridge.live_status import StepRate, rate_text, status_text
 
@@ -165,3 +165,16 @@ def test_a_slow_drag_reads_following_throughout():
     assert status_text("releasing", True, 200.1, rate, cycle, last_move=200.0).startswith("following")
     # Held still long after the last move: what the handle rests at is solved, but it is not released.
     assert status_text("full", True, 100.0 + 7 * cycle + 3 * cycle + 0.1, rate, cycle) == "held still: solved in full"
+
+
+@pytest.mark.parametrize("message", [
+    "short.",
+    "A sentence. Another one. " * 12,
+    "Refine: the image prior ESRGAN (medium) needs esrgan-medium/models/x2/model.json.\nIn Blender: " + "word " * 60,
+    "x" * 400,
+])
+def test_report_lines_fit_the_popup_and_keep_the_message(message):
+    lines = report_lines(message, limit=150)
+    assert all(len(line) <= 150 for line in lines)
+    assert " ".join(lines).split() == message.split() or any(len(w) > 150 for w in message.split())
+    assert "".join(lines).replace(" ", "") == message.replace(" ", "").replace("\n", "")

@@ -184,7 +184,7 @@ def wait_refined():
 
 def refine_with_a_missing_model():
     """Refine with a prior whose model no folder holds: refused at once, a short line in the status
-    bar and the whole message in a popup."""
+    bar and the whole message, in lines, in Blender's report popup."""
     window, area, regions = view3d()
     prefs = bpy.context.preferences.addons["arap_gs"].preferences
     empty = os.path.join(OUT, "no_models")
@@ -200,7 +200,22 @@ def refine_with_a_missing_model():
             RESULTS["missing_model_reports"] = str(exc)
 
 
+def refine_by_a_key_with_a_missing_model():
+    """The same through the event system (a key mapped to Refine, as a click on the button is): its
+    reports go to the window, whose status bar shows the last one."""
+    window, area, regions = view3d()
+    window.event_simulate(type="ESC", value="PRESS", x=300, y=300)  # closes the first popup
+    window.event_simulate(type="ESC", value="RELEASE", x=300, y=300)
+    keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
+    item = keymap.keymap_items.new("arap_gs.refine", "F5", "PRESS", ctrl=True, shift=True)
+    item.properties.cameras = "ORBIT"
+    x, y = regions["WINDOW"].x + 300, regions["WINDOW"].y + 300
+    window.event_simulate(type="F5", value="PRESS", x=x, y=y, ctrl=True, shift=True)
+    window.event_simulate(type="F5", value="RELEASE", x=x, y=y, ctrl=True, shift=True)
+
+
 def missing_model_screenshot():
+    """Blender's report popup with the whole message in lines."""
     RESULTS["missing_model_screenshot"] = screenshot(os.path.join(OUT, "missing_model.png"))
     prefs = bpy.context.preferences.addons["arap_gs"].preferences
     prefs.property_unset("prior")
@@ -230,7 +245,8 @@ STEPS = [(1.0, prepare_view), (1.0, open_sidebar_tab), (8.0, sidebar_screenshot)
          (4.0, ortho_screenshot), (0.5, hide_splats), (2.0, nothing_to_draw_screenshot), (2.0, deform_and_undo),
          (0.5, start_refine_then_escape), (0.5, refine_progress_screenshot), (0.2, press_escape),
          (1.0, check_escape_restored), (0.5, start_refine_to_the_end), (0.5, wait_refined),
-         (0.2, refine_with_a_missing_model), (0.5, missing_model_screenshot), (0.5, start_f12),
+         (0.2, refine_with_a_missing_model), (0.3, refine_by_a_key_with_a_missing_model),
+         (0.8, missing_model_screenshot), (0.5, start_f12),
          (0.5, finish_f12)] + window_file_browser.make_steps(RESULTS, OUT)
 
 

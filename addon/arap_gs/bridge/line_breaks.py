@@ -2,6 +2,7 @@
 part of a message that fits Blender's status bar."""
 
 STATUS_CHARS = 96  # what the status bar shows of a report in a 1280-pixel-wide window, with room to spare
+REPORT_CHARS = 150  # a line of Blender's report popup that a 1280-pixel-wide window shows whole
 
 
 def fit_lines(text, width, measure):
@@ -51,3 +52,28 @@ def status_line(message, limit=STATUS_CHARS):
             break
         words = f"{words} {word}" if words else word
     return (words or message[:limit - len(more) - 1]) + "\u2026" + more
+
+
+def report_lines(message, limit=REPORT_CHARS):
+    """``message`` in lines for Blender's report popup, which gives each line of a report a label and
+    cuts a line wider than the window: its own lines, each broken after whole sentences where it is
+    longer than ``limit``, and a sentence longer than that at spaces."""
+    import textwrap
+
+    lines = []
+    for paragraph in message.split("\n"):
+        sentences = [s + "." for s in paragraph.split(". ")]
+        sentences[-1] = sentences[-1][:-1]  # the paragraph's own end
+        line = ""
+        for sentence in sentences:
+            candidate = f"{line} {sentence}" if line else sentence
+            if len(candidate) <= limit:
+                line = candidate
+                continue
+            if line:
+                lines.append(line)
+            parts = textwrap.wrap(sentence, limit) or [""]
+            lines.extend(parts[:-1])
+            line = parts[-1]
+        lines.append(line)
+    return lines

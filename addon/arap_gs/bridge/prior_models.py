@@ -101,10 +101,10 @@ def missing_model(spec, folders):
                 "add-on zip again (Edit > Preferences > Add-ons), or choose Image Prior: None there.")
     else:
         what = (f"In Blender: Edit > Preferences > Add-ons > ARAP-GS > Image Prior: choose ESRGAN (slim), which "
-                f"the add-on carries, or None; or get {SOURCES[spec]}, and set Model Cache there to the folder "
+                f"the add-on carries, or None.\nOr get {SOURCES[spec]}, and set Model Cache there to the folder "
                 f"that holds it.")
-    message = (f"Refine: the image prior {label} needs {needed}, which no folder the add-on looks in holds. "
-               f"{what} (Looked in: {looked}.)")
+    message = (f"Refine: the image prior {label} needs {needed}, which no folder the add-on looks in holds.\n"
+               f"{what}\nLooked in: {looked}.")
     return PriorModelMissing(message, f"Refine: {label} model not found (details: Info editor)")
 
 
