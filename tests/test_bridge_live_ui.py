@@ -170,11 +170,13 @@ def test_a_slow_drag_reads_following_throughout():
 @pytest.mark.parametrize("message", [
     "short.",
     "A sentence. Another one. " * 12,
-    "Refine: the image prior ESRGAN (medium) needs esrgan-medium/models/x2/model.json.\nIn Blender: " + "word " * 60,
-    "x" * 400,
+    "Refine: the image prior ESRGAN (medium) needs esrgan-medium/models/x2/model.json.\nIn Blender: " + "word " * 20,
+    "/a/very/long/path/" * 12 + "scene.ply is the file 'scene' was imported from; choose another name. Or not.",
 ])
-def test_report_lines_fit_the_popup_and_keep_the_message(message):
+def test_report_lines_break_between_sentences_only(message):
     lines = report_lines(message, limit=150)
-    assert all(len(line) <= 150 for line in lines)
-    assert " ".join(lines).split() == message.split() or any(len(w) > 150 for w in message.split())
-    assert "".join(lines).replace(" ", "") == message.replace(" ", "").replace("\n", "")
+    assert " ".join(lines).split() == message.split()
+    sentences = [s for part in message.split("\n") for s in part.split(". ")]
+    for sentence in sentences:  # each sentence on one line, whole (a path in it stays searchable)
+        assert any(sentence.strip() in line for line in lines), sentence
+    assert all(len(line) <= 150 or ". " not in line for line in lines)  # longer only as one sentence

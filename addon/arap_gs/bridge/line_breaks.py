@@ -57,9 +57,7 @@ def status_line(message, limit=STATUS_CHARS):
 def report_lines(message, limit=REPORT_CHARS):
     """``message`` in lines for Blender's report popup, which gives each line of a report a label and
     cuts a line wider than the window: its own lines, each broken after whole sentences where it is
-    longer than ``limit``, and a sentence longer than that at spaces."""
-    import textwrap
-
+    longer than ``limit``. A sentence is never broken (a file path in it stays whole and searchable)."""
     lines = []
     for paragraph in message.split("\n"):
         sentences = [s + "." for s in paragraph.split(". ")]
@@ -67,13 +65,10 @@ def report_lines(message, limit=REPORT_CHARS):
         line = ""
         for sentence in sentences:
             candidate = f"{line} {sentence}" if line else sentence
-            if len(candidate) <= limit:
+            if len(candidate) <= limit or not line:
                 line = candidate
-                continue
-            if line:
+            else:
                 lines.append(line)
-            parts = textwrap.wrap(sentence, limit) or [""]
-            lines.extend(parts[:-1])
-            line = parts[-1]
+                line = sentence
         lines.append(line)
     return lines
