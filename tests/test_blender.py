@@ -205,6 +205,23 @@ needs_xvfb = pytest.mark.skipif(shutil.which("xvfb-run") is None,
                                 reason="xvfb-run is not installed (apt-get install xvfb)")
 
 
+def run_in_own_session(command, timeout, **kwargs):
+    """subprocess.run with stdout and stderr captured, in a session of its own: when it runs past
+    ``timeout`` the whole group is killed (xvfb-run's Xvfb and Blender too, which a plain timeout
+    leaves running, loading the machine for the tests after it), then TimeoutExpired is raised."""
+    import signal
+
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True, **kwargs)
+    try:
+        stdout, stderr = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    return subprocess.CompletedProcess(command, proc.returncode, stdout, stderr)
+
+
 def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None, blend=None):
     """Runs ``script`` (tests/blender/) in a real Blender window under Xvfb on the sample (or ``blend``),
     with the add-on installed from the zip, writing into ``out``; returns its results.json (and the
@@ -213,8 +230,7 @@ def window_results(tmp_path, addon_zip, script, out, *args, timeout, env=None, b
     command = ["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", BLENDER, "--factory-startup",
                "--enable-event-simulate", str(blend or SAMPLE), "--python", str(CHECKS / script),
                "--", "--out", str(out), *map(str, args)]
-    proc = subprocess.run(command, env=blender_env(tmp_path, **(env or {})), capture_output=True, text=True,
-                          timeout=timeout, cwd=str(tmp_path))
+    proc = run_in_own_session(command, env=blender_env(tmp_path, **(env or {})), timeout=timeout, cwd=str(tmp_path))
     window_results.last = proc
     results_file = out / "results.json"
     assert results_file.exists(), (proc.stdout + proc.stderr)[-6000:]
