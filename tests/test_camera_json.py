@@ -74,7 +74,7 @@ GOOD = gl_camera_to_world((0, 0, 4), (0, 0, 0), (0, 1, 0)).tolist()
 
 
 @pytest.mark.parametrize("text,message", [
-    ('{"w": 10,\n "h": 10,\n "frames": [}', r"t\.json: malformed JSON: parse error at line 3, column 13"),
+    ('{"w": 10,\n "h": 10,\n "frames": [}', r"t\.json: not valid JSON \(parse error at line 3, column 13"),
     ('{"w": 10, "h": 10, "fl_x": 5}', r"t\.json: not a camera file: expected a transforms\.json object with 'frames'"),
     ('{"frames": [], "w": 1}', r"expected a non-empty 'frames' list"),
     ('{"fl_x": 5, "frames": [{"transform_matrix": %s}]}' % GOOD, r"frame 0: missing 'file_path'"),

@@ -90,7 +90,7 @@ def test_esrgan_unsupported_topology_is_rejected(tmp_path, edit, message):
 def test_esrgan_malformed_json_is_rejected(tmp_path):
     dst = _copy_model(tmp_path)
     (dst / "model.json").write_text("{not json")
-    with pytest.raises(ValueError, match="malformed model.json"):
+    with pytest.raises(ValueError, match=r"model\.json: not valid JSON \(parse error"):
         load_prior(f"esrgan:{dst / 'model.json'}")
 
 

@@ -6,33 +6,18 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/json_document.hpp"
 #include "core/regular_file.hpp"
-#include "core/json_limits.hpp"
 #include "core/quoted.hpp"
 
 namespace arapgs {
-
-namespace {
-
-// nlohmann messages start with "[json.exception.parse_error.101] parse error at line 3, column 5: ...".
-std::string without_exception_tag(const std::string& what) {
-  const size_t close = what.find("] ");
-  return excerpt(close == std::string::npos ? what : what.substr(close + 2));
-}
-
-}  // namespace
 
 Json read_json_file(const std::string& path) {
   require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  check_json_nesting(text.data(), text.size(), path);
-  try {
-    return Json::parse(text);
-  } catch (const Json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    throw InputError(path + ": malformed JSON: " + without_exception_tag(e.what()));
-  }
+  return parse_json_document(text, path);
 }
 
 std::optional<double> optional_number(const Json& obj, const char* key, const std::string& where) {

@@ -7,9 +7,12 @@
 
 namespace arapgs {
 
-// Throws InputError naming `path` when it does not exist, is a folder, or is not a
-// regular file (FIFO, socket, device). `what` names the kind of file expected in the
-// message ("splat file", "camera file", ...).
+// Why `path` cannot be read as a file ("not found", "a folder", "a FIFO (named pipe)", ...),
+// or "" when it is a regular file.
+std::string regular_file_problem(const std::string& path);
+
+// Throws InputError "PATH: <what> not found" / "PATH: a folder, not a <what>" / "PATH: a FIFO
+// (named pipe), not a <what> (only regular files are read)" unless `path` is a regular file.
 void require_regular_file(const std::string& path, const char* what = "file");
 
 }  // namespace arapgs

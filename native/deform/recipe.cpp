@@ -7,7 +7,7 @@
 #include <set>
 
 #include "core/errors.hpp"
-#include "core/json_limits.hpp"
+#include "core/json_document.hpp"
 #include "core/quoted.hpp"
 
 namespace arapgs {
@@ -113,14 +113,7 @@ std::vector<Handle> parse_handle_list(const json& j, const std::string& where) {
   return out;
 }
 
-json parse_text(const std::string& text, const std::string& source) {
-  check_json_nesting(text.data(), text.size(), source);
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    throw InputError(source + ": not valid JSON (" + excerpt(e.what()) + ")");
-  }
-}
+json parse_text(const std::string& text, const std::string& source) { return parse_json_document(text, source); }
 
 void parse_region(const json& j, const std::string& where, EditRecipe& r) {
   if (j.is_null()) return;

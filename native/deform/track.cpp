@@ -5,7 +5,7 @@
 #include <set>
 
 #include "core/errors.hpp"
-#include "core/json_limits.hpp"
+#include "core/json_document.hpp"
 #include "core/quoted.hpp"
 
 namespace arapgs {
@@ -44,14 +44,7 @@ int64_t get_integer(const json& j, const std::string& where, int64_t lo, int64_t
   return v;
 }
 
-json parse_text(const std::string& text, const std::string& source) {
-  check_json_nesting(text.data(), text.size(), source);
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    throw InputError(source + ": not valid JSON (" + excerpt(e.what()) + ")");
-  }
-}
+json parse_text(const std::string& text, const std::string& source) { return parse_json_document(text, source); }
 
 void parse_header(const json& j, const std::string& source) {
   const json& format = required(j, "format", source);

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "core/errors.hpp"
-#include "core/json_limits.hpp"
+#include "core/json_document.hpp"
 #include "core/quoted.hpp"
 #include "formats/zip_archive.hpp"
 
@@ -17,12 +17,7 @@ using nlohmann::json;
 namespace {
 
 json parse_json(const std::vector<uint8_t>& bytes, const std::string& where) {
-  check_json_nesting(reinterpret_cast<const char*>(bytes.data()), bytes.size(), where);
-  try {
-    return json::parse(bytes.begin(), bytes.end());
-  } catch (const json::exception& e) {
-    throw InputError(where + ": not valid JSON (" + excerpt(e.what()) + ")");
-  }
+  return parse_json_document(reinterpret_cast<const char*>(bytes.data()), bytes.size(), where);
 }
 
 const json& member(const json& object, const char* key, const std::string& where, const std::string& parent = "") {

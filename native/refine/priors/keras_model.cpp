@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
-#include "core/json_limits.hpp"
+#include "core/json_document.hpp"
 #include "core/regular_file.hpp"
 #include "core/quoted.hpp"
 
@@ -27,7 +27,8 @@ std::string folder_of(const std::string& path) {
 }
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
-  require_regular_file(path, what.c_str());
+  const std::string problem = regular_file_problem(path);  // a FIFO would block the read forever
+  if (!problem.empty()) throw InputError(what + " '" + path + "' cannot be opened (" + problem + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be opened");
   std::ostringstream s;
@@ -232,13 +233,12 @@ KerasModel read_keras_model(const std::string& model_json_path) {
   KerasModel m;
   m.path = model_json_path;
   const std::string text = read_whole_file(model_json_path, "model file");
-  check_json_nesting(text.data(), text.size(), m.path);
+  const json root = parse_json_document(text, m.path);
   try {
-    const json root = json::parse(text);
     parse_topology(model_config(root, m.path), m);
     read_weights(root.at("weightsManifest"), m);
-  } catch (const json::exception& e) {
-    throw InputError(m.path + ": malformed model.json (" + excerpt(e.what()) + ")");
+  } catch (const json::exception& e) {  // a key missing or of the wrong type: at() and get<>() throw
+    throw InputError(m.path + ": malformed model.json (" + json_error_text(e.what()) + ")");
   }
   check_conv_weights(m);
   return m;

@@ -39,7 +39,8 @@ constexpr uint32_t kTagInt8 = 0x000D4B38;
 constexpr uint32_t kTagFloat32Scaled = 0x0002C056;  // ncnn reads it as plain float32
 
 std::string read_whole_file(const std::string& path, const std::string& what) {
-  require_regular_file(path, what.c_str());
+  const std::string problem = regular_file_problem(path);  // a FIFO would block the read forever
+  if (!problem.empty()) throw InputError(what + " '" + path + "' cannot be opened (" + problem + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(what + " '" + path + "' cannot be opened");
   std::ostringstream s;
