@@ -29,6 +29,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from json_out import write_json  # noqa: E402
+from sheet_scene import sheet  # noqa: E402
 
 
 def parse():
@@ -38,16 +39,6 @@ def parse():
     p.add_argument("--steps", type=int, default=8)
     p.add_argument("--out", default=None)
     return p.parse_args(argv)
-
-
-def sheet(arap_gs, n, seed=0):
-    rng = np.random.default_rng(seed)
-    xy = rng.uniform(-1, 1, size=(n, 2))
-    z = 0.1 * np.sin(3 * xy[:, 0]) * np.cos(2 * xy[:, 1])
-    return arap_gs.scene_from_arrays(
-        means=np.column_stack([xy, z]).astype(np.float32), f_dc=rng.normal(size=(n, 3)).astype(np.float32),
-        opacity=np.full(n, 2.0, np.float32), log_scales=np.full((n, 3), np.log(2.0 / np.sqrt(n)), np.float32),
-        rotations=rng.normal(size=(n, 4)).astype(np.float32), f_rest=(0.05 * rng.normal(size=(n, 45))).astype(np.float32))
 
 
 def measure(api, live, arap_gs, n, steps):

@@ -30,6 +30,7 @@ from mathutils import Vector
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from json_out import write_json  # noqa: E402
+from sheet_scene import sheet  # noqa: E402
 
 MIB = 1 << 20
 
@@ -40,17 +41,6 @@ def parse():
     p.add_argument("--count", type=int, default=3_000_000)
     p.add_argument("--out", default=None)
     return p.parse_args(argv)
-
-
-def sheet(arap_gs, n, seed=0):
-    rng = np.random.default_rng(seed)
-    xy = rng.uniform(-1, 1, size=(n, 2)).astype(np.float32)
-    z = (0.1 * np.sin(3 * xy[:, 0]) * np.cos(2 * xy[:, 1])).astype(np.float32)
-    return arap_gs.scene_from_arrays(
-        means=np.column_stack([xy, z]), f_dc=rng.normal(size=(n, 3)).astype(np.float32),
-        opacity=np.full(n, 2.0, np.float32), log_scales=np.full((n, 3), np.log(2.0 / np.sqrt(n)), np.float32),
-        rotations=rng.normal(size=(n, 4)).astype(np.float32),
-        f_rest=(0.05 * rng.normal(size=(n, 45))).astype(np.float32))
 
 
 def status_mib(field):

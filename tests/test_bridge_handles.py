@@ -301,3 +301,14 @@ def test_apply_entry_keeps_anchored_points():
     moved = bh.apply_entry(entry, points)
     np.testing.assert_array_equal(moved, points)
     assert moved is not points
+
+
+def test_affine_inverse_is_numpys_inverse():
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        m = np.eye(4)
+        m[:3, :3] = rng.normal(size=(3, 3))
+        m[:3, 3] = rng.normal(size=3) * 5
+        np.testing.assert_allclose(bh.affine_inverse(m), np.linalg.inv(m), rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(bh.affine_inverse(m) @ m, np.eye(4), atol=1e-9)
+

@@ -404,7 +404,7 @@ def frame_recipes(splat, frames):
     scene = _context().scene
     current, subframe = scene.frame_current, scene.frame_subframe
     recipes = {}
-    with timeline.frames_set_by_the_addon():
+    with timeline.frames_set_by_the_addon:
         try:
             for frame in frames:
                 scene.frame_set(int(frame))
@@ -540,7 +540,7 @@ def export_sequence(splat, filepath, frames=None, settings=None, track_path=True
     written = []
     try:
         for frame in frames:
-            with timeline.frames_set_by_the_addon():
+            with timeline.frames_set_by_the_addon:
                 scene.frame_set(frame)
             timeline.show_frame(splat, frame, _context().evaluated_depsgraph_get())
             out = frame_path(pattern, frame)

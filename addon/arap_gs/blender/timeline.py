@@ -5,7 +5,7 @@ armature); with the splat's **Animate** switch on (it turns on by itself when a 
 animated), every frame change shows that frame (bridge/timeline.py has the rules):
 
 - a frame the bake cache holds for this frame's recipe is read from it (nothing solved);
-- while the timeline plays or is scrubbed, a coarse solve (the live preferences), positions only;
+- while the timeline plays or is scrubbed, a coarse solve (bridge.timeline.PLAYBACK_NODES), positions only;
 - any other frame (a click on the timeline, ``frame_set``, a render job, a file opened, the end
   of playback) is solved exactly: the edit's own parameters from the rest scene through one
   :class:`arap_gs.animation.FrameSolver` per splat (the precompute kept while the edit's
@@ -98,7 +98,6 @@ class FrameState:
 
 _STATES = {}     # splat object name -> FrameState
 _COARSE = set()  # splat names showing a coarse frame, to be solved exactly when playback stops
-_suppressed = 0  # > 0 while the add-on sets frames itself (a bake reading the handles of each frame)
 _automatic = False  # an Animate switch being set by the add-on, not the artist
 
 
@@ -178,27 +177,35 @@ def animated_splats(scene):
             and (so.settings(o).animate or so.settings(o).animate_auto) and turn_on_when_animated(o)]
 
 
-_forced_playback = 0
+class _Nesting:
+    """A context that counts how deep it is entered (``active`` while inside any)."""
 
+    def __init__(self):
+        self.depth = 0
 
-class played_back:
-    """A context in which frame changes count as playback (coarse frames), as in a window that plays
-    the timeline: for background-mode scripts and benchmarks, which have no window to play in."""
+    @property
+    def active(self):
+        return self.depth > 0
 
     def __enter__(self):
-        global _forced_playback
-        _forced_playback += 1
+        self.depth += 1
         return self
 
     def __exit__(self, *exc):
-        global _forced_playback
-        _forced_playback -= 1
+        self.depth -= 1
         return False
 
 
+# Frame changes inside count as playback (coarse frames), as in a window that plays the timeline:
+# for background-mode scripts and benchmarks, which have no window to play in.
+played_back = _Nesting()
+# Frame changes inside do not deform (the add-on reading the handles frame by frame).
+frames_set_by_the_addon = _Nesting()
+
+
 def is_playing():
-    """Whether a window plays the timeline or the time cursor is being dragged (or :class:`played_back`)."""
-    if _forced_playback:
+    """Whether a window plays the timeline or the time cursor is being dragged (or inside ``played_back``)."""
+    if played_back.active:
         return True
     wm = bpy.context.window_manager
     for window in getattr(wm, "windows", ()):
@@ -283,10 +290,7 @@ def show_frame(obj, frame, depsgraph=None, playing=False):
         state.apply_baked(cache, frame)
         so.write_scene(obj, state.out, FRAME_FIELDS)
     elif source == bt.COARSE:
-        from .live import _live_settings
-
-        nodes, iterations = _live_settings()[:2]
-        solver = state.coarse(recipe, nodes, iterations)
+        solver = state.coarse(recipe, bt.PLAYBACK_NODES, bt.PLAYBACK_ITERATIONS)
         solver.solve(recipe["handles"])
         solver.apply(state.out, part="positions")
         so.write_deformed_scene(obj, state.out, positions_only=True)
@@ -310,7 +314,7 @@ def show_current_frame(scene, depsgraph=None, playing=False):
 
 @persistent
 def on_frame_change_post(scene, depsgraph=None):
-    if _suppressed:
+    if frames_set_by_the_addon.active:
         return
     show_current_frame(scene, depsgraph, playing=is_playing())
 
@@ -320,7 +324,7 @@ def on_load_post(*_args):
     """A file was opened: its animated splats show the current frame exactly."""
     drop()
     scene = bpy.context.scene
-    if scene is not None and not _suppressed:
+    if scene is not None and not frames_set_by_the_addon.active:
         show_current_frame(scene)
 
 
@@ -346,20 +350,6 @@ _SETTLE = forward(__name__, "_settle", 0)
 def _start_settle_timer():
     if not bpy.app.timers.is_registered(_SETTLE):
         bpy.app.timers.register(_SETTLE, first_interval=0.2, persistent=True)
-
-
-class frames_set_by_the_addon:
-    """A context in which frame changes do not deform (the add-on reading handles frame by frame)."""
-
-    def __enter__(self):
-        global _suppressed
-        _suppressed += 1
-        return self
-
-    def __exit__(self, *exc):
-        global _suppressed
-        _suppressed -= 1
-        return False
 
 
 def register():

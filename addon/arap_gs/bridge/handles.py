@@ -25,6 +25,20 @@ def rest_radius(display_size, rest):
     return float(display_size * scale.mean())
 
 
+def affine_inverse(m):
+    """The inverse of an affine (4, 4) matrix, by the adjugate of its 3x3 part. No LAPACK: numpy's inv
+    of a 4x4 costs about a millisecond where its BLAS threads share busy cores, and the timeline reads
+    every handle at every frame."""
+    m = np.asarray(m, dtype=np.float64)
+    linear = m[:3, :3]
+    adjugate = np.array([np.cross(linear[1], linear[2]), np.cross(linear[2], linear[0]),
+                         np.cross(linear[0], linear[1])]).T
+    out = np.eye(4)
+    out[:3, :3] = adjugate / float(linear[0] @ adjugate[:, 0])
+    out[:3, 3] = -out[:3, :3] @ m[:3, 3]
+    return out
+
+
 def matrix_to_quaternion(R):
     """(3, 3) rotation -> quaternion (w, x, y, z) with w >= 0 (Shepperd's method)."""
     R = np.asarray(R, dtype=np.float64)
@@ -68,7 +82,7 @@ def drag_parameters(rest, current):
     """(translate (3,), quaternion (4,), scale (3,), warnings) of the drag from rest to current."""
     rest = np.asarray(rest, dtype=np.float64)
     current = np.asarray(current, dtype=np.float64)
-    linear = current[:3, :3] @ np.linalg.inv(rest[:3, :3])
+    linear = current[:3, :3] @ affine_inverse(rest)[:3, :3]
     R, P = polar(linear)
     scale = np.diag(P).copy()
     warnings = []

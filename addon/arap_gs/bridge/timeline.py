@@ -4,8 +4,8 @@ bake lives, how a frame is shown, how long a bake has left.
 How a frame of an animated splat is shown (blender/timeline.py applies it):
 
     BAKED    the bake cache holds this frame's recipe: its arrays are written, nothing is solved
-    COARSE   the timeline plays or is scrubbed: a coarse solve (the live preferences' nodes and
-             iterations), positions only, as a live drag shows
+    COARSE   the timeline plays or is scrubbed: a coarse solve (PLAYBACK_NODES nodes, PLAYBACK_ITERATIONS
+             iterations, warm-started from the frame before), positions only
     EXACT    anything else (a frame set by a click, a script, a render job, a file opened): the
              edit's own parameters from the rest, bit for bit ``arap_gs.deform`` of that frame's
              recipe, whatever frames were shown before
@@ -15,6 +15,11 @@ import math
 import re
 
 BAKED, COARSE, EXACT = "BAKED", "COARSE", "EXACT"
+
+# The coarse solve while the timeline plays: a frame every 1/24 s wants fewer nodes than a live
+# drag's preview (which matches its release closely: bridge/live_preview.py); the frame playback
+# stops at is solved exactly anyway.
+PLAYBACK_NODES, PLAYBACK_ITERATIONS = 4096, 4
 BAKE_SUFFIX = ".arapgs_bake"
 
 

@@ -42,8 +42,8 @@ def handles_of(splat):
 
 
 def world_matrix(obj, depsgraph=None):
-    """(4, 4) world matrix of ``obj``: as evaluated in ``depsgraph`` (a render job's frame, which the
-    original objects do not show), or the object's own."""
+    """(4, 4) float64 world matrix of ``obj``: as evaluated in ``depsgraph`` (a render job's frame,
+    which the original objects do not show), or the object's own."""
     if depsgraph is not None:
         obj = obj.evaluated_get(depsgraph)
     return np.array(obj.matrix_world, dtype=np.float64)
@@ -51,7 +51,7 @@ def world_matrix(obj, depsgraph=None):
 
 def local_matrix(splat, empty, depsgraph=None):
     """The empty's current transform in the splat's local frame (evaluated in ``depsgraph`` if given)."""
-    return np.linalg.inv(world_matrix(splat, depsgraph)) @ world_matrix(empty, depsgraph)
+    return bh.affine_inverse(world_matrix(splat, depsgraph)) @ world_matrix(empty, depsgraph)
 
 
 def rest_matrix(empty):
