@@ -467,7 +467,7 @@ def test_live_drag_stays_live_in_every_shading_mode(tmp_path, addon_zip):
     # "0 steps/s" at these rates), says "held still" once the rest is solved while the handle is still
     # held (it said "up to date"), and "up to date" after the click
     grab = results["grab"]
-    assert grab["moving"] and all(text.startswith("following") for text in grab["moving"]), grab["moving"]
+    assert len(grab["moving"]) >= 3 and all(text.startswith("following") for text in grab["moving"]), grab["moving"]
     assert any("step" in text for text in grab["moving"]) and not any("0 steps/s" in t for t in grab["moving"])
     assert grab["held_still"] == "held still: solved in full" and grab["released"] == "up to date"
     # ... drawn at the view's bottom right, clear of the last operator's panel that the grab opened

@@ -200,6 +200,7 @@ class Grab:
         self.x, self.y = region.x + region.width // 2, region.y + region.height // 2
         window.event_simulate(type="MOUSEMOVE", value="NOTHING", x=self.x, y=self.y)
         self.record["before_grab"] = list(drag_handle().location)
+        self.grab_started = time.monotonic()
         with bpy.context.temp_override(window=window, area=area, region=regions["WINDOW"]):
             bpy.ops.ed.undo_push(message="before the grab")  # the timer's drags above pushed none
         window.event_simulate(type="G", value="PRESS", x=self.x, y=self.y)
@@ -209,8 +210,11 @@ class Grab:
     def _move(self):
         """One mouse move per pass of the main loop (a timer of 0 s runs once per pass), as a hand
         moves it; the indicator is read before each."""
-        if self.moves:
-            self.record["moving"].append(self.text())
+        from arap_gs.blender import live
+
+        moved = live.last_move("Figure")
+        if self.moves and moved is not None and moved > self.grab_started:
+            self.record["moving"].append(self.text())  # once live mode has seen the grab move the handle
         if self.moves == self.MOVES:
             return None
         self.moves += 1

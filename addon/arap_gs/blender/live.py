@@ -217,12 +217,25 @@ def _moved_splat(update):
     return splat if so.is_splat(splat) and so.settings(splat).live else None
 
 
+_handle_poses = {}  # handle object name -> its world matrix when a move of it was last recorded
+
+
+def _pose_changed(handle):
+    """Whether the handle's pose differs from the one last recorded (a grab's confirmation, say, sends
+    a transform update of a handle that no longer moves: no move, and no new drag)."""
+    pose = tuple(tuple(row) for row in handle.matrix_world)
+    if _handle_poses.get(handle.name) == pose:
+        return False
+    _handle_poses[handle.name] = pose
+    return True
+
+
 def record_updates(depsgraph, now=None):
     """Notes the live splat objects whose handles moved in this depsgraph update."""
     now = time.monotonic() if now is None else now
     for update in depsgraph.updates:
         splat = _moved_splat(update)
-        if splat is not None:
+        if splat is not None and _pose_changed(update.id.original):
             _entry(splat.name)["clock"].moved(now)
             live_watch.moved(_status(splat.name), now)
 
@@ -410,6 +423,7 @@ def on_load_post(*_args):
     """A file was opened: nothing of the previous one is live."""
     drop()
     _pending.clear()
+    _handle_poses.clear()
     ui_state.LIVE_OBJECTS.clear()
     ui_state.LIVE_STATUS.clear()
 
