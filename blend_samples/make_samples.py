@@ -198,6 +198,23 @@ def turned_about_x(degrees, rest_position, pivot):
     return back @ R @ to_pivot @ rest
 
 
+def set_camera_and_render(scene, location, target, lens, resolution):
+    """The samples' camera (at ``location``, looking at ``target``), dark world and splat render settings."""
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(camera)
+    camera.location = location
+    camera.rotation_euler = (Vector(target) - camera.location).to_track_quat("-Z", "Y").to_euler()
+    camera.data.lens = lens
+    scene.camera = camera
+    scene.world = bpy.data.worlds.new("World")
+    scene.world.color = (0.02, 0.025, 0.035)
+    scene.render.engine = "ARAPGS_SPLAT"
+    scene.render.resolution_x, scene.render.resolution_y = resolution
+    scene.render.resolution_percentage = 100
+    scene.render.dither_intensity = 0.0
+    scene.view_settings.view_transform = "Standard"
+
+
 def build_scene():
     from arap_gs.blender import api
 
@@ -215,18 +232,8 @@ def build_scene():
     target[:3, 3] = right + [0.6, 0.0, 0.0]
     add_handles(bar, [("ANCHOR", [0.42, 0.0, 0.6], 0.25, None), ("DRAG", right, 0.25, target)])
 
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    scene.collection.objects.link(camera)
-    camera.location = (1.5, -4.6, 1.6)  # from the front right: the face, and the head's tilt in profile
-    camera.rotation_euler = (Vector((0.6, 0.0, 0.8)) - camera.location).to_track_quat("-Z", "Y").to_euler()
-    camera.data.lens = 33
-    scene.camera = camera
-    scene.world = bpy.data.worlds.new("World")
-    scene.world.color = (0.02, 0.025, 0.035)
-    scene.render.engine = "ARAPGS_SPLAT"
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 640, 400, 100
-    scene.render.dither_intensity = 0.0
-    scene.view_settings.view_transform = "Standard"
+    # from the front right: the face, and the head's tilt in profile
+    set_camera_and_render(scene, (1.5, -4.6, 1.6), (0.6, 0.0, 0.8), 33, (640, 400))
     bpy.context.view_layer.objects.active = figure
     return scene
 
@@ -264,18 +271,8 @@ def build_rigged_figure():
         pose.rotation_euler = (np.radians(degrees), 0.0, 0.0)
         pose.keyframe_insert("rotation_euler", frame=frame)
     figure.arap_gs.animate = True
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    scene.collection.objects.link(camera)
-    camera.location = (0.9, -3.1, 1.2)  # the nod half in profile, from the front right
-    camera.rotation_euler = (Vector((-1.0, 0.0, 0.85)) - camera.location).to_track_quat("-Z", "Y").to_euler()
-    camera.data.lens = 36
-    scene.camera = camera
-    scene.world = bpy.data.worlds.new("World")
-    scene.world.color = (0.02, 0.025, 0.035)
-    scene.render.engine = "ARAPGS_SPLAT"
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 480, 360, 100
-    scene.render.dither_intensity = 0.0
-    scene.view_settings.view_transform = "Standard"
+    # the nod half in profile, from the front right
+    set_camera_and_render(scene, (0.9, -3.1, 1.2), (-1.0, 0.0, 0.85), 36, (480, 360))
     scene.frame_set(1)
     bpy.context.view_layer.objects.active = figure
     return scene
