@@ -1,4 +1,5 @@
-"""No import cycles between the modules of the Blender add-on (addon/arap_gs/blender/).
+"""No import cycles between the modules of the package arap_gs (the engine's Python side and the
+Blender add-on in addon/arap_gs/blender/).
 
 A static check: the sources are parsed with ``ast``, nothing is imported (so no ``bpy``). Imports
 within the package (relative, or absolute ``arap_gs.blender...``) are edges between its modules,
@@ -21,9 +22,13 @@ import ast
 import pathlib
 import textwrap
 
+import pytest
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 BLENDER = ROOT / "addon" / "arap_gs" / "blender"
 PACKAGE = "arap_gs.blender"
+# Every package checked: (its folder, its dotted name).
+PACKAGES = [(ROOT / "addon" / "arap_gs", "arap_gs")]
 
 
 def module_names(root, package):
@@ -138,13 +143,15 @@ def report(edges, package=PACKAGE):
             f"{describe(function_cycles, sites, package)}")
 
 
-def test_module_level_imports_have_no_cycles():
-    module_cycles, _, message = report(import_edges())
+@pytest.mark.parametrize("root, package", PACKAGES, ids=[p for _, p in PACKAGES])
+def test_module_level_imports_have_no_cycles(root, package):
+    module_cycles, _, message = report(import_edges(root, package), package)
     assert not module_cycles, message
 
 
-def test_function_level_imports_have_no_cycles():
-    _, function_cycles, message = report(import_edges())
+@pytest.mark.parametrize("root, package", PACKAGES, ids=[p for _, p in PACKAGES])
+def test_function_level_imports_have_no_cycles(root, package):
+    _, function_cycles, message = report(import_edges(root, package), package)
     assert not function_cycles, message
 
 

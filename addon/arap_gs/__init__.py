@@ -76,7 +76,7 @@ _EXPORTS = {
     "load_prior": "refinement",
     "model_cache_dir": "refinement",
     "orbit_around_edit": "refinement",
-    "moved_mask": "refinement",
+    "moved_mask": "moved_gaussians",
     "split_spread": "densify",
     "fit_splats": "fitting",
     "surface_splats": "fitting",

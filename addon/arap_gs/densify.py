@@ -19,7 +19,9 @@ import numpy as np
 
 from . import _validate as check
 from .bridge.display import quaternion_matrices
+from .moved_gaussians import moved_mask
 from .native import core
+from .scene import scene_from_arrays
 
 K = 8  # neighbours whose mean distance measures the spacing
 SCALE_DIVISOR = 1.6  # 3DGS: the children's scales
@@ -50,9 +52,6 @@ def split_spread(deformed, original, spread, moved=None, seed=0):
 
     ``moved``: (N,) bool, default :func:`arap_gs.moved_mask`. Neither input is modified.
     """
-    from .refinement import moved_mask
-    from .scene import scene_from_arrays
-
     spread = check.number(spread, "split_spread")
     if spread <= 1.0:
         raise ValueError(f"split_spread: expected a factor above 1 (1.3: split where the spacing grew 30 %), "

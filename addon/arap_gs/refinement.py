@@ -35,7 +35,9 @@ import numpy as np
 from . import _validate as check
 from ._validate import non_negative_int as _non_negative_int
 from ._validate import positive_int as _positive_int
-from .native import core, refine_core
+from .densify import split_spread
+from .moved_gaussians import check_edit_pair, moved_mask
+from .native import refine_core
 
 __all__ = ["refine", "load_prior", "model_cache_dir", "orbit_around_edit", "moved_mask"]
 
@@ -64,16 +66,6 @@ def load_prior(spec="esrgan", model_cache=None, command_scale=1):
     scale = _positive_int(command_scale, "prior_scale")
     cache = os.fspath(model_cache if model_cache is not None else model_cache_dir())
     return refine_core().Prior(spec, cache, scale)
-
-
-def moved_mask(deformed, original, threshold=None):
-    """(N,) bool: the Gaussians whose centre moved by more than ``threshold`` (scene units;
-    default 1e-3 x the diagonal of the original scene's bounding box), as :func:`refine` selects them."""
-    _check_pair(deformed, original)
-    threshold = -1.0 if threshold is None or threshold < 0 else float(threshold)  # negative: the default
-    mask = np.zeros(original.count, dtype=bool)
-    mask[core().moved_rows(original, deformed, threshold)] = True  # the engine's rule, which refine() trains on
-    return mask
 
 
 def orbit_around_edit(deformed, original, count=24, size=256, up=(0.0, -1.0, 0.0), threshold=None, margin=1.15,
@@ -136,7 +128,7 @@ def refine(deformed, original, cameras=None, images=None, *, orbit=24, size=256,
     camera seeing the moved Gaussians; ``out`` is then unchanged.
     """
     t0 = time.perf_counter()
-    _check_pair(deformed, original)
+    check_edit_pair(deformed, original)
     if iterations is not None:
         settings["iterations"] = _positive_int(iterations, "iterations")
     settings["seed"] = _non_negative_int(seed, "seed")
@@ -146,8 +138,6 @@ def refine(deformed, original, cameras=None, images=None, *, orbit=24, size=256,
         if out is not None:
             raise ValueError("out: split_spread adds Gaussians, so the result cannot be written into an existing "
                              "scene; pass out=None and use the returned scene")
-        from .densify import split_spread
-
         deformed, original, split_rows = split_spread(deformed, original, spread,
                                                       moved_mask(deformed, original, settings.get("move_threshold")),
                                                       settings["seed"])
@@ -158,7 +148,7 @@ def refine(deformed, original, cameras=None, images=None, *, orbit=24, size=256,
     t_prior = time.perf_counter()
     cameras, gt = _supervision(deformed, original, cameras, images, orbit, size, up, settings.get("move_threshold"))
     if out is not None:
-        _check_pair(deformed, out, "out")
+        check_edit_pair(deformed, out, "out")
     # The engine refines a copy, so that an error part-way (a failing prior, say) leaves `out`
     # (which may be `deformed` itself) as it was; the result is copied in once the run is done.
     work = deformed.copy()
@@ -221,11 +211,3 @@ def _copy_scene(src, dst):
         setattr(dst, name, getattr(src, name))
 
 
-def _check_pair(deformed, other, name="original"):
-    """Both are Scenes, ``other`` (the argument ``name``) with the deformed scene's Gaussians."""
-    check.scene(deformed, "deformed")
-    check.scene(other, name)
-    if other.count != deformed.count or other.sh_degree != deformed.sh_degree:
-        raise ValueError(f"{name}: has {other.count} Gaussians of SH degree {other.sh_degree}, the deformed scene "
-                         f"{deformed.count} of degree {deformed.sh_degree}; refinement needs the scene the "
-                         "deformation started from")
