@@ -28,7 +28,7 @@ __all__ = ["Scene", "load_splats", "save_splats", "splat_format", "load_ply", "s
            "scene_from_arrays"]
 
 # The formats load_splats reads and save_splats writes (docs/conventions.md has what each keeps).
-FORMATS = ("ply", "compressed-ply", "splat", "spz", "sog")
+FORMATS = ("ply", "compressed-ply", "splat", "spz", "sog", "gltf")
 
 
 def __getattr__(name):
@@ -41,10 +41,12 @@ def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False, m
     """Reads a splat scene in any supported format, recognised by its contents.
 
     Formats: the standard 3DGS PLY (binary or ASCII), PlayCanvas compressed PLY,
-    antimatter15 ``.splat``, Niantic SPZ (v1 to v4) and PlayCanvas SOG (a ``.sog``
-    zip, a folder with ``meta.json``, or the ``meta.json`` itself). Every format
+    antimatter15 ``.splat``, Niantic SPZ (v1 to v4), PlayCanvas SOG (a ``.sog``
+    zip, a folder with ``meta.json``, or the ``meta.json`` itself) and glTF 2.0 with
+    ``KHR_gaussian_splatting`` (``.glb``, or ``.gltf`` with its buffers beside it or in
+    data URIs; every splat primitive the scene's nodes place, moved by its node). Every format
     arrives in the engine's convention (the PLY's attributes and axes; SPZ's
-    y-up, z-back axes are turned back). ``lod_level`` picks a level of a SOG
+    y-up, z-back axes and glTF's y-up, z-front axes are turned back). ``lod_level`` picks a level of a SOG
     level-of-detail set (default the finest). Raises ValueError naming the file
     for anything unreadable. With ``return_info`` returns ``(scene, info)``: info
     has ``format``, ``detail``, ``dropped_nonfinite`` and ``lod_levels``.
@@ -62,21 +64,27 @@ def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False, m
     return (scene, info) if return_info else scene
 
 
-def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_source_layout=True, spz_version=4):
+def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_source_layout=True, spz_version=4,
+                gltf_rotation="float"):
     """Writes ``scene`` in the format its name asks for, or in ``format``.
 
-    Names: ``.ply``, ``.compressed.ply``, ``.splat``, ``.spz``, ``.sog`` (a zip)
-    and ``meta.json`` (a SOG folder, the file's folder). ``sh_degree`` writes at
-    most that many SH bands (formats that hold fewer cut them: ``.splat`` keeps
-    none). ``ascii`` and ``keep_source_layout`` are as in :func:`save_ply`;
-    ``spz_version`` is 3 or 4. The file appears only once complete.
+    Names: ``.ply``, ``.compressed.ply``, ``.splat``, ``.spz``, ``.sog`` (a zip),
+    ``meta.json`` (a SOG folder, the file's folder), ``.glb`` and ``.gltf`` (glTF
+    with ``KHR_gaussian_splatting``; a ``.gltf`` gets its buffer as ``NAME.bin``
+    beside it). ``sh_degree`` writes at most that many SH bands (formats that hold
+    fewer cut them: ``.splat`` keeps none). ``ascii`` and ``keep_source_layout`` are
+    as in :func:`save_ply`; ``spz_version`` is 3 or 4; ``gltf_rotation`` is
+    ``"float"`` or ``"short"`` (normalized 16-bit quaternions). The file appears only
+    once complete.
     """
     if format is not None and format not in FORMATS:
         check.refuse("format", "one of " + ", ".join(FORMATS), format)
     degree = -1 if sh_degree is None else check.integer(sh_degree, "sh_degree", minimum=0, maximum=3)
     version = check.integer(spz_version, "spz_version", minimum=3, maximum=4)
+    if gltf_rotation not in ("float", "short"):
+        check.refuse("gltf_rotation", "'float' or 'short'", gltf_rotation)
     core().write_scene(check.scene(scene), check.path(path), format or "", degree, bool(ascii),
-                       bool(keep_source_layout), version)
+                       bool(keep_source_layout), version, gltf_rotation == "short")
 
 
 def splat_format(path):

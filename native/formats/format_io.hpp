@@ -24,6 +24,15 @@ void write_spz(const GaussianScene& scene, const std::string& path, int version)
 GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info, DecodeBudget& budget);
 void write_sog(const GaussianScene& scene, const std::string& path);
 
+// glTF 2.0 with KHR_gaussian_splatting: a .glb, or a .gltf with its .bin beside it
+// (data URIs are read, not written). `short_rotation` stores quaternions as normalized
+// signed shorts instead of floats.
+struct GltfWriteOptions {
+  bool short_rotation = false;
+};
+GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
+void write_gltf(const GaussianScene& scene, const std::string& path, const GltfWriteOptions& options);
+
 // The highest SH degree each format holds (PLY 3, .splat 0, SPZ 3 in v3 and 4 in
 // v4 where the scene could hold it, compressed PLY 3, SOG 3).
 int max_sh_degree(SceneFormat format);

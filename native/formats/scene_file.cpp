@@ -51,6 +51,7 @@ const char* budget_name(SceneFormat format) {
     case SceneFormat::Splat: return ".splat";
     case SceneFormat::Spz: return "SPZ";
     case SceneFormat::Sog: return "SOG";
+    case SceneFormat::Gltf: return "glTF";
   }
   return "splat";
 }
@@ -58,7 +59,11 @@ const char* budget_name(SceneFormat format) {
 // The compressed formats decode to a multiple of their size; the others store a fixed
 // number of bytes per Gaussian (io/decode_budget.hpp).
 double decode_ratio(SceneFormat format) {
-  return format == SceneFormat::Spz || format == SceneFormat::Sog ? kCompressedDecodeRatio : 0;
+  // glTF: its float attributes are backed by the file's bytes, but one mesh may be placed
+  // by many nodes, each placement read as its own Gaussians.
+  return format == SceneFormat::Spz || format == SceneFormat::Sog || format == SceneFormat::Gltf
+             ? kCompressedDecodeRatio
+             : 0;
 }
 
 GaussianScene read_as(SceneFormat format, const std::string& path, const SceneReadOptions& options,
@@ -81,6 +86,7 @@ GaussianScene read_as(SceneFormat format, const std::string& path, const SceneRe
       case SceneFormat::Splat: scene = read_splat(path, info, budget); break;
       case SceneFormat::Spz: scene = read_spz(path, info, budget); break;
       case SceneFormat::Sog: scene = read_sog(path, options.lod_level, info, budget); break;
+      case SceneFormat::Gltf: scene = read_gltf(path, info, budget); break;
     }
   } catch (const std::bad_alloc&) {
     budget.out_of_memory();
@@ -132,6 +138,7 @@ void write_scene(const GaussianScene& scene, const std::string& path, const Scen
       write_spz(s, path, options.spz_version);
       break;
     case SceneFormat::Sog: write_sog(s, path); break;
+    case SceneFormat::Gltf: write_gltf(s, path, GltfWriteOptions{options.gltf_short_rotation}); break;
   }
 }
 

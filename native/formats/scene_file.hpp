@@ -42,6 +42,8 @@ struct SceneWriteOptions {
   bool keep_source_layout = true;
   // SPZ only: 3 (one gzip stream) or 4 (NGSP header, zstd streams)
   int spz_version = 4;
+  // glTF only: quaternions as normalized signed shorts (docs/conventions.md has the bound)
+  bool gltf_short_rotation = false;
 };
 
 void write_scene(const GaussianScene& scene, const std::string& path, const SceneWriteOptions& options);

@@ -86,15 +86,16 @@ const char* scene_format_name(SceneFormat format) {
     case SceneFormat::Splat: return "splat";
     case SceneFormat::Spz: return "spz";
     case SceneFormat::Sog: return "sog";
+    case SceneFormat::Gltf: return "gltf";
   }
   return "?";
 }
 
 SceneFormat parse_scene_format(const std::string& name, const std::string& what) {
   for (SceneFormat f : {SceneFormat::Ply, SceneFormat::CompressedPly, SceneFormat::Splat, SceneFormat::Spz,
-                        SceneFormat::Sog})
+                        SceneFormat::Sog, SceneFormat::Gltf})
     if (name == scene_format_name(f)) return f;
-  throw InputError(what + ": unknown splat format " + quote_bytes(name) + " (expected ply, compressed-ply, splat, spz or sog)");
+  throw InputError(what + ": unknown splat format " + quote_bytes(name) + " (expected ply, compressed-ply, splat, spz, sog or gltf)");
 }
 
 SceneFormat detect_scene_format(const std::string& path) {
@@ -112,6 +113,10 @@ SceneFormat detect_scene_format(const std::string& path) {
   if (head.size() >= 4 && head.compare(0, 4, "NGSP") == 0) return SceneFormat::Spz;
   if (head.size() >= 2 && b[0] == 0x1f && b[1] == 0x8b) return SceneFormat::Spz;  // v1-v3: one gzip stream
   if (head.size() >= 4 && head.compare(0, 4, "PK\x03\x04") == 0) return SceneFormat::Sog;
+  if (head.size() >= 4 && head.compare(0, 4, "glTF") == 0) return SceneFormat::Gltf;
+  if (ends_with(path, ".gltf") && head.find_first_not_of(" \t\r\n") != std::string::npos &&
+      head[head.find_first_not_of(" \t\r\n")] == '{')
+    return SceneFormat::Gltf;
   if (basename_of(path) == "meta.json" || basename_of(path) == "lod-meta.json") return SceneFormat::Sog;
   // .splat has no magic: its name and a whole number of 32-byte records are all there is.
   if (ends_with(path, ".splat")) {
@@ -122,7 +127,7 @@ SceneFormat detect_scene_format(const std::string& path) {
     return SceneFormat::Splat;
   }
   if (head.empty()) throw InputError(path + ": the file is empty");
-  throw InputError(path + ": not a splat file this reader knows (PLY, compressed PLY, SPZ, SOG or .splat)");
+  throw InputError(path + ": not a splat file this reader knows (PLY, compressed PLY, SPZ, SOG, glTF or .splat)");
 }
 
 bool looks_like_splat_file(const std::string& path) {
@@ -137,8 +142,9 @@ SceneFormat scene_format_for_output(const std::string& path) {
   if (ends_with(path, ".splat")) return SceneFormat::Splat;
   if (ends_with(path, ".spz")) return SceneFormat::Spz;
   if (ends_with(path, ".sog") || basename_of(path) == "meta.json") return SceneFormat::Sog;
+  if (ends_with(path, ".glb") || ends_with(path, ".gltf")) return SceneFormat::Gltf;
   throw InputError(path + ": cannot tell the format from the name (expected .ply, .compressed.ply, .splat, .spz, "
-                   ".sog or meta.json for a SOG folder)");
+                   ".sog, meta.json for a SOG folder, .glb or .gltf)");
 }
 
 }  // namespace arapgs
