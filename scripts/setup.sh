@@ -148,6 +148,11 @@ arapgs_pip_tool() {
 # PlayCanvas splat-transform, the third-party reader/writer of SPZ, SOG, compressed PLY and
 # .splat that the tests use to make and check those files (npm, pinned; 2.x runs on Node 18+).
 ARAPGS_SPLAT_TRANSFORM_VERSION=2.7.1
+# The glTF splat checks' third parties (tests/test_format_gltf_peers.py): three.js's GLTFLoader with
+# its KHR_gaussian_splatting plugin (GLTFGaussianSplatLoaderExtension, in this release) and the
+# Khronos glTF validator.
+ARAPGS_THREE_VERSION=0.188.0
+ARAPGS_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 
 arapgs_fetch_models() {
   local cache="${ARAPGS_MODEL_CACHE:-$ARAPGS_ROOT/.cache/models}" size
@@ -162,6 +167,8 @@ arapgs_fetch_models() {
   arapgs_npm_tool "$cache/tfjs" @tensorflow/tfjs "$ARAPGS_TFJS_VERSION"
   arapgs_pip_tool "$cache/ncnn-py" ncnn "$ARAPGS_NCNN_VERSION" "$ARAPGS_NCNN_SHA256"
   arapgs_npm_tool "$cache/splat-transform" @playcanvas/splat-transform "$ARAPGS_SPLAT_TRANSFORM_VERSION"
+  arapgs_npm_tool "$cache/three" three "$ARAPGS_THREE_VERSION"
+  arapgs_npm_tool "$cache/gltf-validator" gltf-validator "$ARAPGS_GLTF_VALIDATOR_VERSION"
 }
 
 export PYTHONPATH="$ARAPGS_ROOT/addon${PYTHONPATH:+:$PYTHONPATH}"

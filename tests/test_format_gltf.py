@@ -366,3 +366,17 @@ def test_write_refuses_what_gltf_cannot_hold(tmp_path):
     with pytest.raises(ValueError, match="0 splats"):
         save_splats(empty, tmp_path / "empty.glb")
     assert not list(tmp_path.iterdir())
+
+
+def test_cli_convert_and_info_take_gltf(tmp_path):
+    from test_cli import run_cli
+
+    source = data_file("playbot/playbot_lod5.ply")
+    out = tmp_path / "p.gltf"
+    report = json.loads(run_cli("convert", source, out, "--gltf-rotation", "short", "-q").stdout)
+    assert report["output"]["format"] == "gltf" and (tmp_path / "p.bin").exists()
+    info = json.loads(run_cli("info", out).stdout)
+    assert info["count"] == 3000 and info["sh_degree"] == 2
+    back = tmp_path / "back.ply"
+    run_cli("convert", out, back, "-q")
+    assert np.array_equal(load_splats(back).means, load_splats(source).means)
