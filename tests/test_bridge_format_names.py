@@ -8,7 +8,8 @@ from arap_gs.bridge.settings import ExportSettings, ImportSettings
 
 @pytest.mark.parametrize("name, expected", [
     ("a/scene.ply", "ply"), ("scene.compressed.ply", "compressed-ply"), ("S.SPZ", "spz"), ("x.sog", "sog"),
-    ("x.splat", "splat"), ("out/meta.json", "sog"), ("scene", None), ("scene.json", None)])
+    ("x.splat", "splat"), ("out/meta.json", "sog"), ("scene", None), ("scene.json", None),
+    ("x.glb", "gltf"), ("x.GLTF", "gltf")])
 def test_format_of_name(name, expected):
     assert format_of_name(name) == expected
 
@@ -24,6 +25,9 @@ def test_format_of_name(name, expected):
     ("/t/folder/meta.json", "spz", "/t/folder.spz"),
     ("/t/a.sog", "splat", "/t/a.splat"),
     ("", "spz", ""),
+    ("/t/a.ply", "gltf", "/t/a.glb"),                           # glTF's own ending: binary
+    ("/t/a.gltf", "gltf", "/t/a.gltf"),                         # ... or JSON, as named
+    ("/t/a.gltf", "ply", "/t/a.ply"),
 ])
 def test_with_format_ending(path, fmt, expected):
     assert with_format_ending(path, fmt) == expected
@@ -31,7 +35,8 @@ def test_with_format_ending(path, fmt, expected):
 
 @pytest.mark.parametrize("path, expected", [
     ("/t/guitar.compressed.ply", "guitar"), ("/t/bike.spz", "bike"), ("/t/robot/meta.json", "robot"),
-    ("/t/a.b.ply", "a.b"), ("/t/x.sog", "x"), ("/t/.spz", "Splat"), ("/t/0_0/meta.json", "0_0")])
+    ("/t/a.b.ply", "a.b"), ("/t/x.sog", "x"), ("/t/.spz", "Splat"), ("/t/0_0/meta.json", "0_0"),
+    ("/t/cat.glb", "cat"), ("/t/cat.gltf", "cat")])
 def test_splat_name(path, expected):
     assert splat_name(path) == expected
 

@@ -1,4 +1,4 @@
-"""The splat formats in Blender: import and export of compressed PLY, SPZ, SOG and .splat
+"""The splat formats in Blender: import and export of compressed PLY, SPZ, SOG, .splat and glTF
 through the operators, as a user runs them (Blender 5.3's own SPZ importer reading the
 add-on's files is in check_native.py)."""
 
@@ -9,7 +9,7 @@ import pytest
 import splat_data as sd
 
 SOURCE = "fruit_drops/fruit_drops_minimal.ply"   # SH degree 3, un-normalised quaternions
-FORMATS = {"compressed-ply": ".compressed.ply", "spz": ".spz", "sog": ".sog", "splat": ".splat"}
+FORMATS = {"compressed-ply": ".compressed.ply", "spz": ".spz", "sog": ".sog", "splat": ".splat", "gltf": ".glb"}
 
 
 def import_file(path, **options):
@@ -22,7 +22,7 @@ def test_the_import_browser_lists_every_format():
     shown = props["filter_glob"].default.split(";")
     # Blender matches the patterns against whole paths: a SOG folder's meta.json needs "*/meta.json"
     # (the browser itself is checked in a window: tests/blender/window_session.py).
-    assert {"*.ply", "*.spz", "*.sog", "*.splat", "*/meta.json", "*/lod-meta.json"} <= set(shown)
+    assert {"*.ply", "*.spz", "*.sog", "*.splat", "*.glb", "*.gltf", "*/meta.json", "*/lod-meta.json"} <= set(shown)
     assert all(len(pattern) < 16 for pattern in shown)  # Blender copies each into 16 bytes
     exports = bpy.ops.arap_gs.export_ply.get_rna_type().properties
     assert {item.identifier for item in exports["file_format"].enum_items} == {"auto", "ply", *FORMATS}
@@ -64,6 +64,21 @@ def test_export_writes_what_the_engine_writes(fresh, data, tmp_path, addon, fmt)
     addon.save_splats(addon.load_ply(as_ply), reference)
     assert by_name.read_bytes() == reference.read_bytes() == written.read_bytes()
     assert obj.name in bpy.data.objects
+
+
+def test_gltf_with_its_bin_imports_and_exports(fresh, data, tmp_path, addon):
+    """A .gltf (JSON, its buffer in a .bin beside it) imports as the engine reads it, and exporting to a
+    .gltf name writes both files, which read back as the object's scene."""
+    path = tmp_path / "text.gltf"
+    addon.save_splats(addon.load_ply(data(SOURCE)), path)
+    assert (tmp_path / "text.bin").is_file()
+    obj = import_file(path, axis="NONE")
+    assert obj.name == "text"
+    np.testing.assert_array_equal(sd.positions(obj), addon.load_splats(path).means)
+    out = tmp_path / "out.gltf"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(out), file_format="gltf") == {"FINISHED"}
+    assert out.is_file() and (tmp_path / "out.bin").is_file() and not (tmp_path / "out.glb").exists()
+    np.testing.assert_array_equal(addon.load_splats(out).means, addon.load_splats(path).means)
 
 
 def test_export_sh_degree_option(fresh, data, tmp_path, addon):

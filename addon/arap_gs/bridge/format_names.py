@@ -5,7 +5,7 @@ asks for, the name a format gives, the object name an imported file gets (pure P
 import os
 import re
 
-from .settings import FILE_FORMATS
+from .settings import FILE_FORMATS, OTHER_ENDINGS
 
 
 def format_of_name(filepath):
@@ -13,7 +13,8 @@ def format_of_name(filepath):
     base = os.path.basename(filepath).lower()
     if base == "meta.json":
         return "sog"  # a SOG folder
-    for name, ending in sorted(FILE_FORMATS.items(), key=lambda item: len(item[1]), reverse=True):
+    endings = [(ending, name) for name, ending in FILE_FORMATS.items()] + list(OTHER_ENDINGS.items())
+    for ending, name in sorted(endings, key=lambda item: len(item[0]), reverse=True):
         if base.endswith(ending):
             return name
     return None
@@ -31,7 +32,8 @@ def with_format_ending(filepath, file_format):
     if os.path.basename(filepath).lower() == "meta.json":
         filepath = os.path.dirname(filepath)  # leaving a SOG folder: a file named after it
     elif named:
-        filepath = filepath[:-len(FILE_FORMATS[named])]
+        filepath = filepath[:-len(next(e for e in (FILE_FORMATS[named], *OTHER_ENDINGS)
+                                       if filepath.lower().endswith(e)))]
     return filepath + FILE_FORMATS[file_format]
 
 
@@ -56,7 +58,7 @@ def splat_name(filepath, lod_level=-1):
             level, piece = (int(g) for g in part.groups())
             return f"{_folder_name(parent)} LOD {level}" + (f" part {piece}" if piece else "")
         return _folder_name(folder)
-    for ending in sorted(FILE_FORMATS.values(), key=len, reverse=True):
+    for ending in sorted([*FILE_FORMATS.values(), *OTHER_ENDINGS], key=len, reverse=True):
         if base.lower().endswith(ending):
             return base[:-len(ending)] or "Splat"
     return os.path.splitext(base)[0] or "Splat"

@@ -9,12 +9,15 @@ from dataclasses import dataclass
 AXES = ("NONE", "Y_DOWN", "Y_UP")
 LAYOUTS = ("SOURCE", "STANDARD")
 # The splat formats export writes (arap_gs.scene.FORMATS) and the name ending each one takes.
-FILE_FORMATS = {"ply": ".ply", "compressed-ply": ".compressed.ply", "spz": ".spz", "sog": ".sog", "splat": ".splat"}
+FILE_FORMATS = {"ply": ".ply", "compressed-ply": ".compressed.ply", "spz": ".spz", "sog": ".sog", "splat": ".splat",
+                "gltf": ".glb"}
+# Further endings a format's files take ("x.gltf": glTF as JSON with a .bin beside it).
+OTHER_ENDINGS = {".gltf": "gltf"}
 # What the import file browser shows: every format load_splats reads. Blender matches each pattern
 # against the file's whole path (fnmatch without FNM_PATHNAME: "*" crosses "/"), so a SOG folder's
 # meta.json needs "*/meta.json"; the bare names are kept for matchers that see the name alone.
 # Blender copies each pattern into 16 bytes: none may be longer than 15 characters.
-IMPORT_PATTERNS = "*.ply;*.spz;*.sog;*.splat;*/meta.json;*/lod-meta.json;meta.json;lod-meta.json"
+IMPORT_PATTERNS = "*.ply;*.spz;*.sog;*.splat;*.glb;*.gltf;*/meta.json;*/lod-meta.json;meta.json;lod-meta.json"
 
 
 @dataclass

@@ -61,7 +61,7 @@ def default_bake_folder(blend_path, object_name):
     return f"{folder}/{_safe_name(stem)}_{_safe_name(object_name)}{BAKE_SUFFIX}"
 
 
-_EXTENSIONS = (".compressed.ply", ".ply", ".splat", ".spz", ".sog")
+_EXTENSIONS = (".compressed.ply", ".ply", ".splat", ".spz", ".sog", ".glb", ".gltf")
 
 
 def sequence_pattern(filepath):

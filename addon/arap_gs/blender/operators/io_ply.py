@@ -1,4 +1,4 @@
-"""File > Import / Export > Gaussian Splat (.ply, .spz, .sog, .splat).
+"""File > Import / Export > Gaussian Splat (.ply, .spz, .sog, .splat, .glb / .gltf).
 
 The operators keep their first names (arap_gs.import_ply / export_ply) so that scripts
 and key maps made for the PLY-only versions keep working.
@@ -24,13 +24,15 @@ AXIS_ITEMS = [
 
 
 FORMAT_ITEMS = [
-    ("auto", "From File Name", "The format the file name's ending names (.ply, .compressed.ply, .spz, .sog, .splat); "
+    ("auto", "From File Name", "The format the file name's ending names (.ply, .compressed.ply, .spz, .sog, .splat, .glb, .gltf); "
      "PLY when it names none"),
     ("ply", "PLY", "The standard 3DGS PLY: every attribute as trained, lossless"),
     ("compressed-ply", "Compressed PLY", "PlayCanvas / SuperSplat compressed.ply: about 4x smaller, quantised"),
     ("spz", "SPZ", "Niantic SPZ (Scaniverse; Blender 5.3 imports it): about 10x smaller, quantised"),
     ("sog", "SOG", "PlayCanvas SOG (SuperSplat): WebP images in a .sog zip, codebook-quantised"),
     ("splat", ".splat", "antimatter15 .splat: 32 bytes per splat, no SH (view-dependent colour dropped)"),
+    ("gltf", "glTF", "glTF 2.0 with KHR_gaussian_splatting (.glb; a name ending .gltf writes JSON and a .bin): "
+     "float attributes, for three.js, PlayCanvas, CesiumJS"),
 ]
 SH_ITEMS = [("KEEP", "Keep", "Every SH band the splat has (as far as the format holds)"),
             ("0", "0 (Diffuse)", "Colour only"), ("1", "1", "SH degree 1"), ("2", "2", "SH degree 2"),
@@ -38,7 +40,7 @@ SH_ITEMS = [("KEEP", "Keep", "Every SH band the splat has (as far as the format 
 
 
 class ARAPGS_OT_import_ply(bpy.types.Operator, ImportHelper):
-    """Import a Gaussian splat scene (PLY, compressed PLY, SPZ, SOG or .splat) as a splat object"""
+    """Import a Gaussian splat scene (PLY, compressed PLY, SPZ, SOG, .splat or glTF) as a splat object"""
 
     bl_idname = "arap_gs.import_ply"
     bl_label = "Import Gaussian Splat"
@@ -92,7 +94,7 @@ def _format_changed(self, context):
 
 
 class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
-    """Export the active splat object as PLY, compressed PLY, SPZ, SOG or .splat"""
+    """Export the active splat object as PLY, compressed PLY, SPZ, SOG, .splat or glTF"""
 
     bl_idname = "arap_gs.export_ply"
     bl_label = "Export Gaussian Splat"
@@ -100,7 +102,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
 
     # The ending follows File Format (check() below), so ExportHelper's own is empty.
     filename_ext = ""
-    filter_glob: file_filter("*.ply;*.spz;*.sog;*.splat")
+    filter_glob: file_filter("*.ply;*.spz;*.sog;*.splat;*.glb;*.gltf")
     file_format: EnumProperty(name="File Format", description="The format written", items=FORMAT_ITEMS,
                               default="auto", update=forward(__name__, "_format_changed"))
     sh_degree: EnumProperty(name="SH Degree", description="The spherical-harmonic bands written (view-dependent "
@@ -183,11 +185,11 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
 
 
 def menu_import(self, context):
-    self.layout.operator(ARAPGS_OT_import_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat)")
+    self.layout.operator(ARAPGS_OT_import_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat, .glb)")
 
 
 def menu_export(self, context):
-    self.layout.operator(ARAPGS_OT_export_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat)")
+    self.layout.operator(ARAPGS_OT_export_ply.bl_idname, text="Gaussian Splat (.ply, .spz, .sog, .splat, .glb)")
 
 
 CLASSES = (ARAPGS_OT_import_ply, ARAPGS_OT_export_ply)
