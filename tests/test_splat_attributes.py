@@ -146,3 +146,82 @@ def test_bad_buffers_are_named():
     readonly.flags.writeable = False
     with pytest.raises(ValueError, match="read-only"):
         sa.to_splat_attributes(scene, {"position": readonly})
+
+
+@pytest.mark.parametrize("degree", [1, 2, 3])
+def test_sh_planes_in_groups_are_the_whole_conversion(degree):
+    scene = random_scene(degree=degree)
+    whole, m = converted(scene)
+    groups = [(first, min(m, first + 2)) for first in range(0, m, 2)]  # groups of two, the last maybe one
+    target = sa.new_scene(scene.count, degree, False)
+    target.f_rest = np.zeros_like(scene.f_rest)
+    for first, end in groups:
+        part = np.empty((end - first, scene.count, 3), np.float32)
+        sa.to_splat_attributes(scene, {"sh": part}, sh_first=first)
+        np.testing.assert_array_equal(part, whole["sh"][first:end])
+        sa.fill_scene_from_splat_attributes(target, {"sh": part}, sh_first=first)
+    np.testing.assert_array_equal(target.f_rest, scene.f_rest)
+
+
+def test_attributes_filled_one_at_a_time_are_the_whole_conversion():
+    scene = random_scene()
+    b, m = converted(scene)
+    b["exact_opacity"][:7] += 0.5  # stale exact values: the built-in's are used and counted
+    whole, ignored_whole = sa.scene_from_splat_attributes(b)
+    target = sa.new_scene(scene.count, 3, False)
+    ignored = {"rotation": 0, "log_scale": 0, "opacity": 0}
+    for names in (("position",), ("rotation", "exact_rotation"), ("scale", "exact_log_scale"),
+                  ("base", "exact_opacity"), ("sh",)):
+        for key, value in sa.fill_scene_from_splat_attributes(target, {n: b[n] for n in names}).items():
+            ignored[key] += value
+    assert ignored == ignored_whole and ignored["opacity"] == 7
+    for field in ("means", "rotations", "log_scales", "f_dc", "opacity", "f_rest"):
+        np.testing.assert_array_equal(getattr(target, field), getattr(whole, field), err_msg=field)
+
+
+def test_sh_plane_ranges_are_checked():
+    scene = random_scene(n=10, degree=3)
+    with pytest.raises(ValueError, match=r"sh: expected shape \(5, 10, 3\)"):
+        sa.to_splat_attributes(scene, {"sh": np.empty((6, 10, 3), np.float32)}, sh_first=10)
+    with pytest.raises(ValueError, match="sh_first: expected 0..15, got 16"):
+        sa.to_splat_attributes(scene, {"sh": np.empty((1, 10, 3), np.float32)}, sh_first=16)
+    with pytest.raises(ValueError, match=r"sh: expected shape \(15, 10, 3\)"):  # without sh_first: every plane
+        sa.to_splat_attributes(scene, {"sh": np.empty((5, 10, 3), np.float32)})
+
+
+@pytest.mark.parametrize("field, first, count", [("f_rest", 3, 7), ("f_rest", 0, 45), ("rotations", 1, 3),
+                                                 ("opacity", 0, 1), ("means", 0, 3), ("normals", 2, 1)])
+def test_scene_columns_as_rows_are_the_transposed_columns(field, first, count):
+    rng = np.random.default_rng(3)
+    n = 2500  # more than one block of Gaussians
+    scene = arap_gs.scene_from_arrays(*(rng.normal(size=s).astype(np.float32) for s in
+                                        ((n, 3), (n, 3), (n,), (n, 3), (n, 4), (n, 45))),
+                                      normals=rng.normal(size=(n, 3)).astype(np.float32))
+    core = arap_gs.native.core()
+    columns = np.asarray(getattr(scene, field)).reshape(n, -1)
+    rows = np.empty((count, n), np.float32)
+    core.scene_columns_to_rows(scene, field, first, rows)
+    np.testing.assert_array_equal(rows, columns[:, first:first + count].T)
+    before = columns.copy()
+    new_rows = rng.normal(size=(count, n)).astype(np.float32)
+    core.rows_to_scene_columns(scene, field, first, new_rows)
+    after = np.asarray(getattr(scene, field)).reshape(n, -1)
+    np.testing.assert_array_equal(after[:, first:first + count], new_rows.T)
+    untouched = np.ones(after.shape[1], bool)
+    untouched[first:first + count] = False
+    np.testing.assert_array_equal(after[:, untouched], before[:, untouched])
+
+
+def test_scene_column_rows_are_checked():
+    scene = random_scene(n=10, degree=3)
+    core = arap_gs.native.core()
+    with pytest.raises(ValueError, match=r"components 40 \.\. 46 of an attribute with 45"):
+        core.scene_columns_to_rows(scene, "f_rest", 40, np.empty((7, 10), np.float32))
+    with pytest.raises(ValueError, match="the scene has no normals"):
+        core.scene_columns_to_rows(scene, "normals", 0, np.empty((3, 10), np.float32))
+    with pytest.raises(ValueError, match="attribute: expected means, .* got 'colour'"):
+        core.rows_to_scene_columns(scene, "colour", 0, np.empty((1, 10), np.float32))
+    with pytest.raises(ValueError, match=r"rows: expected shape \(2, 10\), got \(2, 9\)"):
+        core.rows_to_scene_columns(scene, "f_dc", 0, np.empty((2, 9), np.float32))
+    with pytest.raises(ValueError, match="rows: expected float32"):
+        core.rows_to_scene_columns(scene, "f_dc", 0, np.empty((2, 10)))

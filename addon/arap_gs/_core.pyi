@@ -276,12 +276,17 @@ def scene_to_blender_splats(scene: Scene, *, position: Optional[np.ndarray] = No
                             base: Optional[np.ndarray] = None, sh: Optional[np.ndarray] = None,
                             exact_rotation: Optional[np.ndarray] = None,
                             exact_log_scale: Optional[np.ndarray] = None,
-                            exact_opacity: Optional[np.ndarray] = None) -> None:
-    """Fills the given buffers (Blender 5.3's splat attributes, exact columns) from the scene."""
+                            exact_opacity: Optional[np.ndarray] = None, sh_first: Optional[int] = None) -> None:
+    """Fills the given buffers (Blender 5.3's splat attributes, exact columns) from the scene; ``sh``
+    holds every SH plane, or with ``sh_first`` the planes from there on (as many as its first dimension)."""
 def blender_splats_to_scene(scene: Scene, *, position: Optional[np.ndarray] = None,
                             rotation: Optional[np.ndarray] = None, scale: Optional[np.ndarray] = None,
                             base: Optional[np.ndarray] = None, sh: Optional[np.ndarray] = None,
                             exact_rotation: Optional[np.ndarray] = None,
                             exact_log_scale: Optional[np.ndarray] = None,
-                            exact_opacity: Optional[np.ndarray] = None) -> dict[str, int]:
+                            exact_opacity: Optional[np.ndarray] = None, sh_first: Optional[int] = None) -> dict[str, int]:
     """Fills the scene from the buffers; {rotation, log_scale, opacity}: exact values ignored (changed in Blender)."""
+def scene_columns_to_rows(scene: Scene, attribute: str, first: int, rows: np.ndarray) -> None:
+    """rows[r] = component first + r of the attribute (a (count, N) float32 array), every Gaussian."""
+def rows_to_scene_columns(scene: Scene, attribute: str, first: int, rows: np.ndarray) -> None:
+    """The attribute's components first .. first + count - 1 from the rows of a (count, N) float32 array."""

@@ -42,13 +42,37 @@ def new_buffers(count, sh_coefficients, names=BUILTIN + EXACT):
     return {name: np.empty(shapes[name], dtype=np.float32) for name in names}
 
 
-def to_splat_attributes(scene, buffers):
-    """Fills every array in ``buffers`` (names of :data:`BUILTIN` and :data:`EXACT`) from ``scene``."""
+def to_splat_attributes(scene, buffers, sh_first=None):
+    """Fills every array in ``buffers`` (names of :data:`BUILTIN` and :data:`EXACT`) from ``scene``.
+
+    ``buffers["sh"]`` holds every SH plane, or with ``sh_first`` the planes from there on (as many
+    as its first dimension: a group of planes at a time keeps the buffers small).
+    """
+    _check_names(buffers, "to_splat_attributes")
+    core().scene_to_blender_splats(scene, **buffers, sh_first=sh_first)
+    return buffers
+
+
+def _check_names(buffers, caller):
     unknown = set(buffers) - set(BUILTIN) - set(EXACT)
     if unknown:
-        raise ValueError(f"to_splat_attributes: unknown attributes {sorted(unknown)}")
-    core().scene_to_blender_splats(scene, **buffers)
-    return buffers
+        raise ValueError(f"{caller}: unknown attributes {sorted(unknown)}")
+
+
+def new_scene(count, sh_degree, has_normals):
+    """An arap_gs.Scene of ``count`` Gaussians whose arrays are not yet filled (for
+    :func:`fill_scene_from_splat_attributes`)."""
+    return core().Scene(int(count), int(sh_degree), bool(has_normals))
+
+
+def fill_scene_from_splat_attributes(scene, arrays, sh_first=None):
+    """Fills the scene's fields that the given built-in arrays hold (any of :data:`BUILTIN`, each
+    exact array beside its built-in; ``sh`` as in :func:`to_splat_attributes`).
+
+    Returns ``ignored`` as :func:`scene_from_splat_attributes` does.
+    """
+    _check_names(arrays, "fill_scene_from_splat_attributes")
+    return core().blender_splats_to_scene(scene, **arrays, sh_first=sh_first)
 
 
 def sh_degree_of(sh_coefficients):

@@ -55,6 +55,19 @@ void check_arrays(const BlenderSplatArrays& a, const GaussianScene& scene, const
   if (a.sh && a.sh_coefficients != scene.sh_rest_per_channel())
     throw InputError(std::string(what) + ": " + std::to_string(a.sh_coefficients) +
                      " SH coefficients per channel for a scene of SH degree " + std::to_string(scene.sh_degree));
+  const int planes = a.sh_planes < 0 ? a.sh_coefficients - a.sh_first : a.sh_planes;
+  if (a.sh && (a.sh_first < 0 || planes < 0 || a.sh_first + planes > a.sh_coefficients))
+    throw InputError(std::string(what) + ": SH planes " + std::to_string(a.sh_first) + " .. " +
+                     std::to_string(a.sh_first + planes - 1) + " for a scene of " +
+                     std::to_string(a.sh_coefficients) + " coefficients per channel");
+}
+
+// The planes [first, end) an array set's `sh` buffer holds.
+struct PlaneRange {
+  int first, end;
+};
+PlaneRange plane_range(const BlenderSplatArrays& a) {
+  return {a.sh_first, a.sh_planes < 0 ? a.sh_coefficients : a.sh_first + a.sh_planes};
 }
 
 }  // namespace
@@ -65,6 +78,7 @@ void scene_to_blender_splats(const GaussianScene& scene, const BlenderSplatArray
   scene.check_consistent("scene_to_blender_splats: scene");
   const int64_t n = scene.count;
   const int m = scene.sh_rest_per_channel();
+  const PlaneRange planes = plane_range(out);
   if (out.position) std::memcpy(out.position, scene.means.data(), sizeof(float) * 3 * n);
   if (exact.rotation) std::memcpy(exact.rotation, scene.rotations.data(), sizeof(float) * 4 * n);
   if (exact.log_scale) std::memcpy(exact.log_scale, scene.log_scales.data(), sizeof(float) * 3 * n);
@@ -80,8 +94,8 @@ void scene_to_blender_splats(const GaussianScene& scene, const BlenderSplatArray
     }
     if (out.sh) {
       const float* rest = &scene.f_rest[static_cast<size_t>(g) * 3 * m];
-      for (int k = 0; k < m; ++k) {
-        float* plane = &out.sh[(static_cast<size_t>(k) * n + g) * 3];
+      for (int k = planes.first; k < planes.end; ++k) {
+        float* plane = &out.sh[(static_cast<size_t>(k - planes.first) * n + g) * 3];
         for (int c = 0; c < 3; ++c) plane[c] = rest[c * m + k];
       }
     }
@@ -95,6 +109,7 @@ ExactColumnsIgnored blender_splats_to_scene(const BlenderSplatArrays& in, const 
     throw InputError("blender_splats_to_scene: an exact column needs its built-in attribute to be checked against");
   const int64_t n = scene.count;
   const int m = scene.sh_rest_per_channel();
+  const PlaneRange planes = plane_range(in);
   if (in.position) std::memcpy(scene.means.data(), in.position, sizeof(float) * 3 * n);
   int64_t stale_rotation = 0, stale_scale = 0, stale_opacity = 0;
 #pragma omp parallel for schedule(static) reduction(+ : stale_rotation, stale_scale, stale_opacity)
@@ -125,8 +140,8 @@ ExactColumnsIgnored blender_splats_to_scene(const BlenderSplatArrays& in, const 
     }
     if (in.sh) {
       float* rest = &scene.f_rest[static_cast<size_t>(g) * 3 * m];
-      for (int k = 0; k < m; ++k) {
-        const float* plane = &in.sh[(static_cast<size_t>(k) * n + g) * 3];
+      for (int k = planes.first; k < planes.end; ++k) {
+        const float* plane = &in.sh[(static_cast<size_t>(k - planes.first) * n + g) * 3];
         for (int c = 0; c < 3; ++c) rest[c * m + k] = plane[c];
       }
     }

@@ -30,7 +30,9 @@ struct BlenderSplatArrays {
   float* rotation = nullptr;
   float* scale = nullptr;
   float* base = nullptr;
-  float* sh = nullptr;  // M x N x 3
+  float* sh = nullptr;  // sh_planes x N x 3: the planes sh_first .. sh_first + sh_planes - 1
+  int sh_first = 0;     // the first plane `sh` holds (one plane at a time keeps buffers small)
+  int sh_planes = -1;   // how many planes `sh` holds; -1: all M from sh_first
 };
 
 // The stored values an add-on object keeps beside the built-ins; null = not kept.

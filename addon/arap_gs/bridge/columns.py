@@ -46,8 +46,8 @@ def column_slot(name):
     return None
 
 
-def scene_columns(scene):
-    """``{name: (N,) array}`` of every property but x, y, z (standard then extras).
+def scene_columns(scene, skip=()):
+    """``{name: (N,) array}`` of every property but x, y, z (standard then extras) not in ``skip``.
 
     Arrays are C-contiguous (ready for ``foreach_set``); extras keep their dtype.
     Each grouped attribute is transposed once, so a column is a contiguous row
@@ -56,6 +56,8 @@ def scene_columns(scene):
     columns = {}
     rows = {}
     for name in standard_column_names(scene.sh_degree, scene.has_normals):
+        if name in skip:
+            continue
         field, component = column_slot(name)
         if component is None:
             columns[name] = np.ascontiguousarray(getattr(scene, field), dtype=np.float32)
@@ -64,7 +66,8 @@ def scene_columns(scene):
             rows[field] = np.ascontiguousarray(getattr(scene, field).T, dtype=np.float32)
         columns[name] = rows[field][component]
     for name in scene.extra_names:
-        columns[name] = np.ascontiguousarray(scene.extra(name))
+        if name not in skip:
+            columns[name] = np.ascontiguousarray(scene.extra(name))
     return columns
 
 

@@ -169,7 +169,11 @@ def keeps_exact(data):
 
 
 def write_scene(data, scene, record, fields, exact=None):
-    """Writes the named Scene fields into the built-ins (and the exact columns the object keeps)."""
+    """Writes the named Scene fields into the built-ins (and the exact columns the object keeps).
+
+    One attribute (or a group of SH planes) at a time through one reused buffer: the conversion
+    never holds a second scene's worth of arrays.
+    """
     if scene.count != count(data):
         raise ValueError(f"scene has {scene.count} Gaussians, {data.name!r} has {count(data)}")
     exact = keeps_exact(data) if exact is None else exact
@@ -179,57 +183,103 @@ def write_scene(data, scene, record, fields, exact=None):
         write_positions(data, scene.means)
         data.update_tag()
         return
-    m = sh_coefficients(record)
-    wanted = [_BUFFER[n] for n in names if n in _BUFFER]
-    if any(n.startswith("radiance:sh_") for n in names):
-        wanted.append("sh")
-    buffers = sa.to_splat_attributes(scene, sa.new_buffers(scene.count, m, wanted))
+    n, m = scene.count, sh_coefficients(record)
+    stream = _StreamBuffer(n, m)
+    planes = [int(name[len("radiance:sh_"):]) for name in names if name.startswith("radiance:sh_")]
     for name in names:
-        if name.startswith("radiance:sh_"):
-            write_attribute(data, name, "FLOAT_VECTOR", buffers["sh"][int(name[len("radiance:sh_"):])])
+        if name == "position":
+            write_positions(data, scene.means)
         elif name == NORMAL:
             write_attribute(data, NORMAL, _TYPES[NORMAL], scene.normals)
-        else:
-            write_attribute(data, name, _TYPES[name], buffers[_BUFFER[name]])
+        elif name in _BUFFER:
+            buffer = stream.view(sa.buffer_shapes(n, m)[_BUFFER[name]])
+            sa.to_splat_attributes(scene, {_BUFFER[name]: buffer})
+            write_attribute(data, name, _TYPES[name], buffer)
+    for first, group in stream.plane_groups(planes):
+        sa.to_splat_attributes(scene, {"sh": group}, sh_first=first)
+        for i in range(group.shape[0]):
+            write_attribute(data, sh_name(first + i), "FLOAT_VECTOR", group[i])
     data.update_tag()
 
 
-def _read_builtins(data, record, rest):
-    """{buffer name: array} of the built-ins and exact columns, each from ``rest`` when it holds it."""
+class _StreamBuffer:
+    """One float32 buffer that every attribute of a conversion passes through in turn (the largest
+    a group of SH planes), allocated once per read or write: fresh pages are slow to touch, and a
+    full set of attribute arrays would be a second copy of the scene."""
+
+    def __init__(self, n, m):
+        self.n = n
+        self.group = _planes_per_group(m)
+        self.flat = np.empty(max(8, 3 * self.group) * n, dtype=np.float32)
+
+    def view(self, shape, offset=0):
+        size = int(np.prod(shape))
+        return self.flat[offset:offset + size].reshape(shape)
+
+    def plane_groups(self, planes):
+        """(first plane, (g, N, 3) view) for runs of consecutive planes, at most ``group`` each."""
+        runs = []
+        for k in sorted(planes):
+            if runs and runs[-1][1] == k and runs[-1][1] - runs[-1][0] < self.group:
+                runs[-1][1] = k + 1
+            else:
+                runs.append([k, k + 1])
+        return [(first, self.view((end - first, self.n, 3))) for first, end in runs]
+
+
+def _planes_per_group(m):
+    """SH planes converted together: about five (a group's pass over f_rest serves them all) in
+    groups of equal size."""
+    if m == 0:
+        return 0
+    groups = -(-m // 5)
+    return -(-m // groups)
+
+
+def _source(data, rest, name):
+    """Where an attribute is read from: the rest copy when it holds it, else the object's data."""
+    return rest if rest is not None and rest.attributes.get(name) is not None else data
+
+
+def _read_into_scene(data, record, rest, scene):
+    """Fills the scene from the built-ins and exact columns (each from ``rest`` when it holds it),
+    one attribute at a time through one buffer; returns the counts of exact values ignored."""
     n, m = count(data), sh_coefficients(record)
-    arrays = sa.new_buffers(n, m, sa.BUILTIN)
-    exact = {}
-    for name, buffer in _BUFFER.items():
-        source = rest if rest is not None and rest.attributes.get(name) is not None else data
-        if name in (EXACT_ROTATION, EXACT_LOG_SCALE, EXACT_OPACITY):
-            # An exact column is read with its built-in's source, or not at all.
-            builtin = {EXACT_ROTATION: "rotation", EXACT_LOG_SCALE: "scale", EXACT_OPACITY: BASE}[name]
-            source = rest if rest is not None and rest.attributes.get(builtin) is not None else data
-            if source.attributes.get(name) is not None:
-                exact[buffer] = np.empty(sa.buffer_shapes(n, m)[buffer], dtype=np.float32)
-                read_attribute(source, name, exact[buffer])
-            continue
-        if not read_attribute(source, name, arrays[buffer]):
-            if name not in _DEFAULTS:
+    shapes = sa.buffer_shapes(n, m)
+    stream = _StreamBuffer(n, m)
+    ignored = {"rotation": 0, "log_scale": 0, "opacity": 0}
+    if not read_attribute(_source(data, rest, "position"), "position", scene.means):
+        raise ValueError(f"splat object data {data.name!r} has no 'position' attribute")
+    for name, exact_name in (("rotation", EXACT_ROTATION), ("scale", EXACT_LOG_SCALE), (BASE, EXACT_OPACITY)):
+        source = _source(data, rest, name)
+        builtin = stream.view(shapes[_BUFFER[name]])
+        if not read_attribute(source, name, builtin):
+            builtin[:] = _DEFAULTS[name]
+        buffers = {_BUFFER[name]: builtin}
+        # An exact column is read with its built-in's source, or not at all.
+        if source.attributes.get(exact_name) is not None:
+            exact = stream.view(shapes[_BUFFER[exact_name]], offset=builtin.size)
+            read_attribute(source, exact_name, exact)
+            buffers[_BUFFER[exact_name]] = exact
+        for key, value in sa.fill_scene_from_splat_attributes(scene, buffers).items():
+            ignored[key] += value
+    for first, group in stream.plane_groups(range(m)):
+        for i in range(group.shape[0]):
+            name = sh_name(first + i)
+            if not read_attribute(_source(data, rest, name), name, group[i]):
                 raise ValueError(f"splat object data {data.name!r} has no {name!r} attribute")
-            arrays[buffer][:] = _DEFAULTS[name]
-    for k in range(m):
-        source = rest if rest is not None and rest.attributes.get(sh_name(k)) is not None else data
-        if not read_attribute(source, sh_name(k), arrays["sh"][k]):
-            raise ValueError(f"splat object data {data.name!r} has no {sh_name(k)!r} attribute")
-    return arrays, exact
+        sa.fill_scene_from_splat_attributes(scene, {"sh": group}, sh_first=first)
+    return ignored
 
 
 def read_scene(data, record, rest=None):
     """(Scene, warnings): the object's Gaussians; positions and deformed fields from ``rest``."""
-    arrays, exact = _read_builtins(data, record, rest)
-    scene, ignored = sa.scene_from_splat_attributes(dict(arrays, **exact), has_normals=record["has_normals"])
+    n, m = count(data), sh_coefficients(record)
+    scene = sa.new_scene(n, sa.sh_degree_of(m), record["has_normals"])
+    ignored = _read_into_scene(data, record, rest, scene)
     if record["has_normals"]:
-        source = rest if rest is not None and rest.attributes.get(NORMAL) is not None else data
-        normals = np.empty((scene.count, 3), dtype=np.float32)
-        if not read_attribute(source, NORMAL, normals):
-            normals[:] = 0.0
-        scene.normals = normals
+        if not read_attribute(_source(data, rest, NORMAL), NORMAL, scene.normals):
+            scene.normals[:] = 0.0
     for name, ply_type in lay.extra_properties(record):
         attr = data.attributes.get(name)
         if attr is None:
@@ -246,15 +296,20 @@ def read_scene(data, record, rest=None):
 # --- rest copies -----------------------------------------------------------------------------
 
 
-def _copy_attribute(source, target, name):
+def _copy_attribute(source, target, name, buffer):
+    """Copies a point attribute through ``buffer`` (float32, at least four values per point)."""
     attr = source.attributes.get(name)
     if attr is None:
         return
     data_type = attr.data_type
     width = 4 if data_type in ("FLOAT4", "QUATERNION") else 3 if data_type == "FLOAT_VECTOR" else 1
-    values = np.empty(width * len(attr.data), dtype=np.float32)
+    values = buffer[:width * len(attr.data)]
     attr.data.foreach_get(VALUE_KEY[data_type], values)
     write_attribute(target, name, data_type, values)
+
+
+def _copy_buffer(data):
+    return np.empty(4 * count(data), dtype=np.float32)
 
 
 def new_rest(data, record, fields, name):
@@ -262,14 +317,16 @@ def new_rest(data, record, fields, name):
     rest = new_plain_data(name)
     if count(data):
         rest.resize(count(data))
+    buffer = _copy_buffer(data)
     for attribute in attribute_names(record, fields):
-        _copy_attribute(data, rest, attribute)
+        _copy_attribute(data, rest, attribute, buffer)
     return rest
 
 
 def restore_rest(data, rest, record, fields):
+    buffer = _copy_buffer(data)
     for attribute in attribute_names(record, fields):
-        _copy_attribute(rest, data, attribute)
+        _copy_attribute(rest, data, attribute, buffer)
     data.update_tag()
 
 
