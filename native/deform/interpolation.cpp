@@ -7,6 +7,7 @@
 #include "core/errors.hpp"
 #include "deform/gaussian_transform.hpp"
 #include "spatial/knn.hpp"
+#include "spatial/morton.hpp"
 
 namespace arapgs {
 
@@ -66,6 +67,16 @@ Eigen::Vector3d blend_position(const std::vector<NodeMotion>& nodes, const int32
   return mode == InterpolationMode::Paper ? Eigen::Vector3d(q + p) : q;
 }
 
+// Positions in `gaussians` (indices into the scene) in the Morton order of their means.
+std::vector<int64_t> region_morton_order(const GaussianScene& scene, const std::vector<int64_t>& gaussians) {
+  const int64_t m = static_cast<int64_t>(gaussians.size());
+  if (m == scene.count) return morton_order(scene.means.data(), m);  // the whole scene: 0..N-1 in order
+  Array<float> xyz(static_cast<size_t>(m) * 3);
+#pragma omp parallel for schedule(static)
+  for (int64_t l = 0; l < m; ++l) std::memcpy(&xyz[3 * l], &scene.means[3 * gaussians[l]], 3 * sizeof(float));
+  return morton_order(xyz.data(), m);
+}
+
 }  // namespace
 
 GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> gaussians, const KnnIndex& node_index,
@@ -81,8 +92,12 @@ GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> 
   const int q = std::min(b.k + 1, n_nodes);
   b.nodes.resize(static_cast<size_t>(m) * b.k);
   b.weights.resize(b.nodes.size());
-  // Queried in chunks so that the query buffers stay small next to the scene (peak memory); a
-  // chunk is large enough for the Morton-ordered queries inside it to stay cache-friendly.
+  // Queried in chunks so that the query buffers stay small next to the scene (peak memory), the
+  // chunks taken along the Morton order of the whole region: consecutive queries then fall in the
+  // same leaves of the node tree (a chunk of file-order Gaussians spreads over the whole scene;
+  // sorting only inside it took twice as long at 3M). Each Gaussian's nodes and weights do not
+  // depend on the order it is queried in.
+  const std::vector<int64_t> order = region_morton_order(scene, b.gaussians);
   const int64_t chunk = std::min<int64_t>(m, 1 << 16);
   Array<float> xyz(static_cast<size_t>(chunk) * 3);
   Array<int32_t> idx(static_cast<size_t>(chunk) * q);
@@ -91,11 +106,11 @@ GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> 
     const int64_t n = std::min(chunk, m - c0);
 #pragma omp parallel for schedule(static)
     for (int64_t l = 0; l < n; ++l)
-      std::memcpy(&xyz[3 * l], &scene.means[3 * b.gaussians[c0 + l]], 3 * sizeof(float));
+      std::memcpy(&xyz[3 * l], &scene.means[3 * b.gaussians[order[c0 + l]]], 3 * sizeof(float));
     node_index.query(xyz.data(), n, q, idx.data(), d2.data());
 #pragma omp parallel for schedule(static)
     for (int64_t l = 0; l < n; ++l) {
-      const int64_t g = c0 + l;
+      const int64_t g = order[c0 + l];
       for (int j = 0; j < b.k; ++j) b.nodes[g * b.k + j] = idx[l * q + j];
       node_weights(&d2[l * q], q, b.k, mode, temperature, &b.weights[g * b.k]);
     }
