@@ -380,3 +380,46 @@ def test_cli_convert_and_info_take_gltf(tmp_path):
     back = tmp_path / "back.ply"
     run_cli("convert", out, back, "-q")
     assert np.array_equal(load_splats(back).means, load_splats(source).means)
+
+
+def _spz_gltf(tmp_path, spz_bytes, count, translation=None):
+    """A .glb whose one primitive is KHR_gaussian_splatting_compression_spz_2: the SPZ blob in a buffer
+    view, the attributes' accessors without one (count only), as the draft's example."""
+    b = Builder()
+    b.binary += spz_bytes
+    b.doc["bufferViews"].append({"buffer": 0, "byteLength": len(spz_bytes)})
+    b.doc["extensionsUsed"].append(SPZ_EXT)
+    b.doc["extensionsRequired"] = [SPZ_EXT]
+    names = {"POSITION": "VEC3", f"{EXT}:ROTATION": "VEC4", f"{EXT}:SCALE": "VEC3", f"{EXT}:OPACITY": "SCALAR",
+             sh_name(0, 0): "VEC3"}
+    attributes = {}
+    for name, kind in names.items():
+        b.doc["accessors"].append({"componentType": 5126, "count": count, "type": kind})
+        attributes[name] = len(b.doc["accessors"]) - 1
+    b.doc["meshes"].append({"primitives": [{"attributes": attributes, "mode": 0, "extensions": {EXT: {
+        "kernel": "ellipse", "colorSpace": "srgb_rec709_display", "extensions": {SPZ_EXT: {"bufferView": 0}}}}}]})
+    b.node(mesh=0, **({"translation": translation} if translation else {}))
+    return b.glb(tmp_path / "spz.glb")
+
+
+SPZ_EXT = "KHR_gaussian_splatting_compression_spz_2"
+
+
+@pytest.mark.parametrize("version", [3, 4])
+def test_spz_compressed_primitive_reads_as_its_spz(tmp_path, version):
+    scene = load_splats(data_file("fruit_drops/fruit_drops_minimal.ply"))
+    spz = tmp_path / "s.spz"
+    save_splats(scene, spz, spz_version=version)
+    expected = load_splats(spz)
+    got, info = load_splats(_spz_gltf(tmp_path, spz.read_bytes(), len(scene)), return_info=True)
+    assert SPZ_EXT in info["detail"]
+    for attribute in ("means", "rotations", "f_dc", "f_rest", "opacity", "log_scales"):  # sign flips only
+        assert np.array_equal(getattr(got, attribute), getattr(expected, attribute)), attribute
+    # Its node moves it in glTF's axes.
+    moved = load_splats(_spz_gltf(tmp_path, spz.read_bytes(), len(scene), translation=[1, 2, 3]))
+    assert np.allclose(moved.means, np.asarray(expected.means) + np.array([1, 2, 3]) * FLIP, atol=1e-5)
+    # The accessors' count must be the blob's.
+    with pytest.raises(ValueError, match="but the SPZ data holds"):
+        load_splats(_spz_gltf(tmp_path, spz.read_bytes(), len(scene) + 1))
+    with pytest.raises(ValueError, match=r"spz.glb: meshes\[0\].primitives\[0\]'s SPZ data"):
+        load_splats(_spz_gltf(tmp_path, spz.read_bytes()[:-100], len(scene)))

@@ -19,6 +19,9 @@ GaussianScene read_splat(const std::string& path, SceneReadInfo& info, DecodeBud
 void write_splat(const GaussianScene& scene, const std::string& path);
 
 GaussianScene read_spz(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
+// SPZ bytes in memory (a whole file's, or a glTF buffer view's), named `path` in errors.
+GaussianScene decode_spz_bytes(const uint8_t* data, size_t size, const std::string& path, SceneReadInfo& info,
+                               DecodeBudget& budget);
 void write_spz(const GaussianScene& scene, const std::string& path, int version);
 
 GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info, DecodeBudget& budget);

@@ -6,7 +6,9 @@
 // turned into the engine's (gltf_splat_names.hpp). Counts are admitted to the memory rule
 // before anything is allocated: a mesh placed by many nodes is read once per node.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstring>
+#include <memory>
 #include <set>
 
 #include "core/json_document.hpp"
@@ -19,6 +21,7 @@
 #include "formats/gltf_nodes.hpp"
 #include "formats/gltf_splat_names.hpp"
 #include "formats/gltf_splat_primitive.hpp"
+#include "formats/gltf_spz.hpp"
 #include "io/mapped_file.hpp"
 
 namespace arapgs {
@@ -27,7 +30,7 @@ namespace {
 using namespace gltf;
 
 // The extensions this reader understands; a file that requires another is refused.
-const std::set<std::string> kKnownExtensions = {kSplatExtension};
+const std::set<std::string> kKnownExtensions = {kSplatExtension, kSpzExtension};
 
 void check_asset(const json& doc, const std::string& path) {
   if (!doc.is_object()) fail(path, "the glTF JSON is not an object");
@@ -47,6 +50,7 @@ void check_asset(const json& doc, const std::string& path) {
 struct Placed {
   SplatPrimitive primitive;
   const MeshInstance* instance;
+  std::shared_ptr<GaussianScene> decoded;  // an SPZ-compressed primitive, decoded (glTF's axes)
 };
 
 std::string placement(const Placed& p) {
@@ -54,6 +58,25 @@ std::string placement(const Placed& p) {
 }
 
 bool is_identity(const Eigen::Matrix4d& m) { return m == Eigen::Matrix4d::Identity(); }
+
+// `scene` with SH bands up to `degree` (> its own), the added ones zero.
+GaussianScene with_sh_degree_padded(const GaussianScene& scene, int degree) {
+  GaussianScene out;
+  out.allocate(scene.count, degree, false);
+  const size_t n = size_t(scene.count);
+  std::memcpy(out.means.data(), scene.means.data(), n * 3 * sizeof(float));
+  std::memcpy(out.f_dc.data(), scene.f_dc.data(), n * 3 * sizeof(float));
+  std::memcpy(out.opacity.data(), scene.opacity.data(), n * sizeof(float));
+  std::memcpy(out.log_scales.data(), scene.log_scales.data(), n * 3 * sizeof(float));
+  std::memcpy(out.rotations.data(), scene.rotations.data(), n * 4 * sizeof(float));
+  const int m_in = scene.sh_rest_per_channel(), m_out = out.sh_rest_per_channel();
+  for (size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < m_out; ++k)
+        out.f_rest[(i * 3 + size_t(c)) * size_t(m_out) + size_t(k)] =
+            k < m_in ? scene.f_rest[(i * 3 + size_t(c)) * size_t(m_in) + size_t(k)] : 0.0f;
+  return out;
+}
 
 // Copies every row of `part` (the same SH degree) into `scene` from row `first` on.
 void append_rows(GaussianScene& scene, const GaussianScene& part, int64_t first) {
@@ -101,7 +124,12 @@ GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudg
       }
       Placed p;
       p.instance = &instance;
-      p.primitive = inspect_splat_primitive(doc, buffers, primitives[k], where, path);
+      if (is_spz_primitive(primitives[k])) {
+        // A mesh placed twice is decoded once per placement; the memory rule counts both.
+        p.primitive = decode_spz_primitive(doc, buffers, primitives[k], where, path, budget, p.decoded);
+      } else {
+        p.primitive = inspect_splat_primitive(doc, buffers, primitives[k], where, path);
+      }
       if (total > (int64_t(1) << 40) - p.primitive.count) fail(path, "more than 2^40 splats in all");
       total += p.primitive.count;
       degree = std::max(degree, p.primitive.sh_degree);
@@ -124,8 +152,12 @@ GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudg
     const bool moved = !is_identity(p.instance->world);
     const bool alone = placed.size() == 1;
     GaussianScene& target = alone ? scene : part;
-    if (!alone) part.allocate(p.primitive.count, degree, false);
-    read_splat_primitive(doc, buffers, p.primitive, target, alone ? first : 0, path);
+    if (p.decoded) {
+      target = p.decoded->sh_degree == degree ? std::move(*p.decoded) : with_sh_degree_padded(*p.decoded, degree);
+    } else {
+      if (!alone) part.allocate(p.primitive.count, degree, false);
+      read_splat_primitive(doc, buffers, p.primitive, target, alone ? first : 0, path);
+    }
     if (moved) {
       try {
         transform_scene(target, p.instance->world);
@@ -137,8 +169,10 @@ GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudg
     first += p.primitive.count;
   }
   spz::change_axes(scene, gltf_axes_change());
+  const bool compressed = std::any_of(placed.begin(), placed.end(), [](const Placed& p) { return bool(p.decoded); });
   info.detail = std::string(glb ? "glb" : "gltf") + ", " + std::to_string(placed.size()) + " splat primitive" +
-                (placed.size() == 1 ? "" : "s") + ", colorSpace " + *color_spaces.begin();
+                (placed.size() == 1 ? "" : "s") + ", colorSpace " + *color_spaces.begin() +
+                (compressed ? std::string(", ") + kSpzExtension : "");
   return scene;
 }
 

@@ -65,10 +65,6 @@ SplatPrimitive inspect_splat_primitive(const json& doc, const GltfBuffers& buffe
     fail(path, where + " has mode " + std::to_string(mode) + "; a Gaussian splat primitive must be POINTS (0)");
   const json& ext = member(member(primitive, "extensions", path, where), kSplatExtension, path, where + ".extensions");
   const std::string ext_where = where + ".extensions." + kSplatExtension;
-  if (const json* nested = find_member(ext, "extensions", path, ext_where))
-    if (nested->is_object() && nested->contains(kSpzExtension))
-      fail(path, where + " is compressed with " + std::string(kSpzExtension) +
-                     ", which this reader does not decode (read an uncompressed KHR_gaussian_splatting file)");
   p.kernel = string_value(member(ext, "kernel", path, ext_where), path, ext_where + ".kernel");
   p.color_space = string_value(member(ext, "colorSpace", path, ext_where), path, ext_where + ".colorSpace");
   const json& attributes = attributes_of(primitive, path, where);

@@ -291,8 +291,11 @@ GaussianScene decode(const Packed& p) {
 
 GaussianScene read_spz(const std::string& path, SceneReadInfo& info, DecodeBudget& budget) {
   const MappedFile file(path);
-  const auto* data = reinterpret_cast<const uint8_t*>(file.data());
-  const size_t size = file.size();
+  return decode_spz_bytes(reinterpret_cast<const uint8_t*>(file.data()), file.size(), path, info, budget);
+}
+
+GaussianScene decode_spz_bytes(const uint8_t* data, size_t size, const std::string& path, SceneReadInfo& info,
+                               DecodeBudget& budget) {
   Packed packed;
   std::vector<uint8_t> inflated;
   std::vector<uint8_t> streams[6];
