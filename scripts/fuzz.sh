@@ -30,10 +30,10 @@ shift || true
 if [[ -f $BUILD/CMakeCache.txt ]] && ! grep -qx "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOT" "$BUILD/CMakeCache.txt"; then
   rm -rf "$BUILD"
 fi
-HARNESSES=(fuzz_ply_header fuzz_ply fuzz_scene_file fuzz_sog_files fuzz_recipe fuzz_track fuzz_colmap_text
+HARNESSES=(fuzz_ply_header fuzz_ply fuzz_scene_file fuzz_sog_files fuzz_gltf_files fuzz_recipe fuzz_track fuzz_colmap_text
            fuzz_colmap_binary fuzz_camera_json fuzz_keras_model fuzz_ncnn_model)
 if [[ $# -gt 0 ]]; then HARNESSES=("$@"); fi
-declare -A DICT=([fuzz_ply_header]=ply [fuzz_ply]=ply [fuzz_scene_file]=scene_file [fuzz_sog_files]=scene_file [fuzz_recipe]=recipe [fuzz_track]=track
+declare -A DICT=([fuzz_ply_header]=ply [fuzz_ply]=ply [fuzz_scene_file]=scene_file [fuzz_sog_files]=scene_file [fuzz_gltf_files]=gltf_files [fuzz_recipe]=recipe [fuzz_track]=track
                  [fuzz_colmap_text]=colmap_text [fuzz_colmap_binary]=colmap_binary [fuzz_camera_json]=camera_json
                  [fuzz_keras_model]=keras_model [fuzz_ncnn_model]=ncnn_model)
 

@@ -261,6 +261,80 @@ def sog_files_seeds():
     return seeds
 
 
+def gltf_files_seeds():
+    """fuzz_gltf_files: byte 0 even = a .glb, odd = scene.gltf + scene.bin + sub/part.bin
+    (fuzz/fuzz_gltf_files.cpp). Hand-made files (tests/gltf_files.py's builder): nodes, several
+    primitives, normalized and strided accessors, data URIs, URIs that climb out, a node cycle,
+    JSON nested past the limit; and the engine's own .glb / .gltf when it is built."""
+    from gltf_files import EXT, Builder
+    import numpy as np
+
+    def splats(n, degree):
+        rng = np.random.default_rng(n + degree)
+        q = rng.normal(size=(n, 4))
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        return dict(means=rng.normal(size=(n, 3)), quats_xyzw=q, scales=rng.uniform(0.01, 1, (n, 3)),
+                    opacity=rng.uniform(0, 1, n), sh0=rng.normal(size=(n, 3)),
+                    sh_rest=[[rng.normal(size=(n, 3)) for _ in range(2 * l + 1)] for l in range(1, degree + 1)])
+
+    def glb(builder, doc=None):
+        with tempfile.TemporaryDirectory() as tmp:
+            return b"\0" + builder.glb(pathlib.Path(tmp) / "x.glb", doc=doc).read_bytes()
+
+    def gltf(doc, *buffers):
+        return b"\1" + SEPARATOR.join([json.dumps(doc).encode(), *buffers])
+
+    seeds = {}
+    one = Builder()
+    one.node(mesh=one.splat_mesh(**splats(4, 1)))
+    seeds["one.glb"] = glb(one)
+    many = Builder()
+    mesh = many.splat_mesh(**splats(3, 0))
+    child = many.node(root=False, mesh=many.splat_mesh(**splats(2, 2)), rotation=[0, 0.6, 0, 0.8], scale=[2, 2, 2])
+    many.node(mesh=mesh, translation=[1, 2, 3], children=[child])
+    many.node(mesh=mesh, matrix=[2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0, 0, 1, 1])
+    seeds["nodes.glb"] = glb(many)
+    quantised = Builder()
+    s = splats(5, 0)
+    q = s.pop("quats_xyzw")
+    m = quantised.splat_mesh(quats_xyzw=q, **s)
+    attributes = quantised.doc["meshes"][m]["primitives"][0]["attributes"]
+    attributes[EXT + ":ROTATION"] = quantised.accessor(np.round(q * 32767), component=5122, normalized=True)
+    attributes[EXT + ":OPACITY"] = quantised.accessor(np.round(s["opacity"] * 255), component=5121, normalized=True)
+    quantised.doc["bufferViews"][0]["byteStride"] = 12
+    quantised.node(mesh=m)
+    seeds["quantised.glb"] = glb(quantised)
+    cycle = json.loads(json.dumps(one.doc))
+    cycle["nodes"] = [{"mesh": 0, "children": [1]}, {"children": [0]}]
+    seeds["cycle.glb"] = glb(one, cycle)
+    seeds["deep.gltf"] = b"\1" + ('{"asset": {"version": "2.0"}, "extras": ' + "[" * 300 + "]" * 300 + "}").encode()
+    for name, uri in {"beside": "scene.bin", "sub": "sub/part.bin", "climb": "../scene.bin",
+                      "encoded-climb": "sub/%2E%2E/%2E%2E/scene.bin", "absolute": "/etc/hostname"}.items():
+        doc = json.loads(json.dumps(one.doc))
+        doc["buffers"] = [{"byteLength": len(one.binary), "uri": uri}]
+        seeds[f"{name}.gltf"] = gltf(doc, bytes(one.binary), bytes(one.binary))
+    import base64
+    doc = json.loads(json.dumps(one.doc))
+    doc["buffers"] = [{"byteLength": len(one.binary),
+                       "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(one.binary)).decode()}]
+    seeds["data-uri.gltf"] = gltf(doc)
+    try:
+        sys.path.insert(0, str(ROOT / "addon"))
+        import arap_gs
+        from arap_gs import samples
+        with tempfile.TemporaryDirectory() as tmp:
+            tmp = pathlib.Path(tmp)
+            scene = samples.head_on_neck(24, sh_degree=1)
+            arap_gs.save_splats(scene, tmp / "e.glb")
+            arap_gs.save_splats(scene, tmp / "e.gltf", gltf_rotation="short")
+            seeds["engine.glb"] = b"\0" + (tmp / "e.glb").read_bytes()
+            text = (tmp / "e.gltf").read_text().replace('"e.bin"', '"scene.bin"')
+            seeds["engine.gltf"] = gltf(json.loads(text), (tmp / "e.bin").read_bytes())
+    except Exception as exc:  # noqa: BLE001
+        print(f"fuzz_seeds: engine not available ({exc}); the engine's glTF seeds left out", file=sys.stderr)
+    return seeds
+
+
 def recipe_seeds():
     full = {"nodes": 512, "k": 8, "k_interp": 4, "iterations": 5, "seed": 3, "weights": "uniform",
             "interpolation": "paper", "temperature": 0.5, "tolerance": 0.001, "rotation_fit": "svd", "start": "rest",
@@ -413,7 +487,7 @@ def main():
     ply = ply_seeds(data_dir)
     corpora = {
         "fuzz_ply_header": ply, "fuzz_ply": ply, "fuzz_scene_file": scene_seeds(data_dir),
-        "fuzz_sog_files": sog_files_seeds(),
+        "fuzz_sog_files": sog_files_seeds(), "fuzz_gltf_files": gltf_files_seeds(),
         "fuzz_recipe": recipe_seeds(), "fuzz_track": track_seeds(), "fuzz_colmap_text": colmap_text_seeds(data_dir),
         "fuzz_colmap_binary": colmap_binary_seeds(), "fuzz_camera_json": camera_json_seeds(data_dir),
         "fuzz_keras_model": keras_seeds(model_cache), "fuzz_ncnn_model": ncnn_seeds(model_cache),

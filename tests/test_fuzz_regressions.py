@@ -91,11 +91,26 @@ def _sog_files(tmp, data):
     return tmp, [lambda: arap_gs.load_splats(path)]
 
 
+GLTF_FILES = ["scene.gltf", "scene.bin", "sub/part.bin"]  # fuzz_gltf_files.cpp
+
+
+def _gltf_files(tmp, data):
+    if data[0] & 1:
+        (tmp / "sub").mkdir()
+        write_parts(tmp, GLTF_FILES, data[1:])
+        path = tmp / "scene.gltf"
+    else:
+        path = tmp / "scene.glb"
+        path.write_bytes(data[1:])
+    return tmp, [lambda: arap_gs.load_splats(path)]
+
+
 READERS = {
     "fuzz_ply_header": _ply,
     "fuzz_ply": _ply,
     "fuzz_scene_file": _scene_file,
     "fuzz_sog_files": _sog_files,
+    "fuzz_gltf_files": _gltf_files,
     "fuzz_recipe": _recipe,
     "fuzz_track": _track,
     "fuzz_colmap_text": _colmap("txt"),
