@@ -423,3 +423,54 @@ def test_spz_compressed_primitive_reads_as_its_spz(tmp_path, version):
         load_splats(_spz_gltf(tmp_path, spz.read_bytes(), len(scene) + 1))
     with pytest.raises(ValueError, match=r"spz.glb: meshes\[0\].primitives\[0\]'s SPZ data"):
         load_splats(_spz_gltf(tmp_path, spz.read_bytes()[:-100], len(scene)))
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf"])
+def test_spz_compressed_write_reads_back_within_spz_bounds(tmp_path, suffix):
+    from test_format_spz import F_DC, F_DC_RANGE, LOG_SCALE, LOG_SCALE_RANGE, OPACITY, POSITION, SH1, SH_REST
+    from scene_compare import differences
+
+    scene = load_splats(data_file("fruit_drops/fruit_drops_minimal.ply"))
+    path = tmp_path / ("c" + suffix)
+    save_splats(scene, path, gltf_compression="spz")
+    doc, _ = (json.loads((tmp_path / "c.gltf").read_text()), None) if suffix == ".gltf" else gf.split_glb(path.read_bytes())
+    assert doc["extensionsRequired"] == [SPZ_EXT]
+    blob_view = doc["meshes"][0]["primitives"][0]["extensions"][EXT]["extensions"][SPZ_EXT]["bufferView"]
+    assert all("bufferView" not in a for a in doc["accessors"]) and blob_view == 0
+    back, info = load_splats(path, return_info=True)
+    assert SPZ_EXT in info["detail"] and back.sh_degree == 3
+    d = differences(scene, back)
+    assert d["position"] <= POSITION and d["opacity"] <= OPACITY
+    # Log-scale and colour within their bounds inside the ranges SPZ holds (clamped outside).
+    assert np.abs(back.log_scales - np.clip(scene.log_scales, *LOG_SCALE_RANGE)).max() <= LOG_SCALE
+    assert np.abs(back.f_dc - np.clip(scene.f_dc, *F_DC_RANGE)).max() <= F_DC
+    # v2 stores x, y, z of the w >= 0 quaternion in a byte each (within 1/255: |dv| <= sqrt(3)/255) and
+    # recomputes w = sqrt(1 - |v|^2): |dw| = ||v'|^2 - |v|^2| / (w + w') <= (2|dv| + |dv|^2) / w. So each
+    # rotation is within 4 asin(|dq| / 2), |dq| = sqrt(|dv|^2 + dw^2): loose as w -> 0, as v2 is.
+    from scene_compare import rotation_angle_between, unit_quaternions
+    q = unit_quaternions(scene.rotations)
+    w = np.abs(q[:, 0])
+    dv = math.sqrt(3) / 255
+    dq = np.sqrt(dv ** 2 + np.minimum((2 * dv + dv ** 2) / np.maximum(w, 1e-12), 2) ** 2)
+    bound = 4 * np.arcsin(np.minimum(dq / 2, 1)) + 1e-5
+    assert np.all(rotation_angle_between(scene.rotations, back.rotations) <= bound)
+    rest = np.abs(np.asarray(back.f_rest).reshape(-1, 3, 15) - np.asarray(scene.f_rest).reshape(-1, 3, 15))
+    clipped = np.abs(np.asarray(scene.f_rest).reshape(-1, 3, 15)) > 0.99
+    assert rest[:, :, :3][~clipped[:, :, :3]].max() <= SH1 and rest[:, :, 3:][~clipped[:, :, 3:]].max() <= SH_REST
+    # The SPZ blob is an ordinary SPZ v2 file: it reads as one.
+    blob = tmp_path / "blob.spz"
+    if suffix == ".glb":
+        _, binary = gf.split_glb(path.read_bytes())
+        blob.write_bytes(binary[:doc["bufferViews"][0]["byteLength"]])
+    else:
+        blob.write_bytes((tmp_path / "c.bin").read_bytes())
+    alone, spz_info = load_splats(blob, return_info=True)
+    assert spz_info["detail"].startswith("spz v2")
+    assert np.array_equal(alone.means, back.means) and np.array_equal(alone.f_rest, back.f_rest)
+    # ... and splat-transform (Niantic's own SPZ library inside) reads the v2 blob as ours does.
+    from test_format_spz import read_ply_raw
+    theirs = tmp_path / "theirs.ply"
+    splat_transform.convert(blob, theirs)
+    t = read_ply_raw(theirs)
+    assert np.allclose(t.means, alone.means, atol=1e-6) and np.allclose(t.f_rest, alone.f_rest, atol=1e-6)
+    assert np.all(rotation_angle_between(t.rotations, alone.rotations) <= 1e-5)

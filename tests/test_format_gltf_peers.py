@@ -95,11 +95,12 @@ def _errors(report):
     return known, other
 
 
-@pytest.mark.parametrize("suffix, rotation", [(".glb", "float"), (".gltf", "float"), (".glb", "short")])
-def test_validator_finds_nothing_but_the_extensions_names(tmp_path, suffix, rotation):
+@pytest.mark.parametrize("suffix, options", [(".glb", {}), (".gltf", {}), (".glb", {"gltf_rotation": "short"}),
+                                             (".glb", {"gltf_compression": "spz"})])
+def test_validator_finds_nothing_but_the_extensions_names(tmp_path, suffix, options):
     scene = load_splats(data_file(SOURCES[0]))
     path = tmp_path / ("scene" + suffix)
-    save_splats(scene, path, gltf_rotation=rotation)
+    save_splats(scene, path, **options)
     known, other = _errors(_validate(path))
     assert other == []
     assert known == 4 + 15  # rotation, scale, opacity, SH0 and the 15 higher coefficients

@@ -235,7 +235,8 @@ def scene_format_for_output(path: str) -> str:
 def read_scene(path: str | bytes, drop_nonfinite: bool = False, lod_level: int = -1,
                max_gaussians: int = -1) -> tuple[Scene, dict[str, Any]]: ...
 def write_scene(scene: Scene, path: str, format: str = "", sh_degree: int = -1, ascii: bool = False,
-                keep_source_layout: bool = True, spz_version: int = 4, gltf_short_rotation: bool = False) -> None: ...
+                keep_source_layout: bool = True, spz_version: int = 4, gltf_short_rotation: bool = False,
+                gltf_spz: bool = False) -> None: ...
 def moved_rows(original: Scene, deformed: Scene, threshold: float = -1.0) -> NDArray[np.int64]:
     """Rows whose centre moved by more than ``threshold`` (negative: 1e-3 of the diagonal of the original's
     bounding box), ascending: the rows refinement trains."""

@@ -65,7 +65,7 @@ def load_splats(path, drop_nonfinite=False, lod_level=None, return_info=False, m
 
 
 def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_source_layout=True, spz_version=4,
-                gltf_rotation="float"):
+                gltf_rotation="float", gltf_compression="none"):
     """Writes ``scene`` in the format its name asks for, or in ``format``.
 
     Names: ``.ply``, ``.compressed.ply``, ``.splat``, ``.spz``, ``.sog`` (a zip),
@@ -74,8 +74,9 @@ def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_sour
     beside it). ``sh_degree`` writes at most that many SH bands (formats that hold
     fewer cut them: ``.splat`` keeps none). ``ascii`` and ``keep_source_layout`` are
     as in :func:`save_ply`; ``spz_version`` is 3 or 4; ``gltf_rotation`` is
-    ``"float"`` or ``"short"`` (normalized 16-bit quaternions). The file appears only
-    once complete.
+    ``"float"`` or ``"short"`` (normalized 16-bit quaternions); ``gltf_compression="spz"``
+    stores the splats as one SPZ blob (the draft ``KHR_gaussian_splatting_compression_spz_2``,
+    SPZ version 2 inside; quantised as SPZ is). The file appears only once complete.
     """
     if format is not None and format not in FORMATS:
         check.refuse("format", "one of " + ", ".join(FORMATS), format)
@@ -83,8 +84,10 @@ def save_splats(scene, path, format=None, sh_degree=None, ascii=False, keep_sour
     version = check.integer(spz_version, "spz_version", minimum=3, maximum=4)
     if gltf_rotation not in ("float", "short"):
         check.refuse("gltf_rotation", "'float' or 'short'", gltf_rotation)
+    if gltf_compression not in ("none", "spz"):
+        check.refuse("gltf_compression", "'none' or 'spz'", gltf_compression)
     core().write_scene(check.scene(scene), check.path(path), format or "", degree, bool(ascii),
-                       bool(keep_source_layout), version, gltf_rotation == "short")
+                       bool(keep_source_layout), version, gltf_rotation == "short", gltf_compression == "spz")
 
 
 def splat_format(path):

@@ -44,7 +44,7 @@ void bind_scene_file(py::module_& m) {
   m.def(
       "write_scene",
       [](const GaussianScene& s, const std::string& path, const std::string& format, int sh_degree, bool ascii,
-         bool keep_source_layout, int spz_version, bool gltf_short_rotation) {
+         bool keep_source_layout, int spz_version, bool gltf_short_rotation, bool gltf_spz) {
         SceneWriteOptions options;
         options.format = format.empty() ? scene_format_for_output(path) : parse_scene_format(format, "format");
         options.sh_degree = sh_degree;
@@ -52,11 +52,13 @@ void bind_scene_file(py::module_& m) {
         options.keep_source_layout = keep_source_layout;
         options.spz_version = spz_version;
         options.gltf_short_rotation = gltf_short_rotation;
+        options.gltf_spz = gltf_spz;
         py::gil_scoped_release release;
         write_scene(s, path, options);
       },
       py::arg("scene"), py::arg("path"), py::arg("format") = "", py::arg("sh_degree") = -1, py::arg("ascii") = false,
-      py::arg("keep_source_layout") = true, py::arg("spz_version") = 4, py::arg("gltf_short_rotation") = false);
+      py::arg("keep_source_layout") = true, py::arg("spz_version") = 4, py::arg("gltf_short_rotation") = false,
+      py::arg("gltf_spz") = false);
 }
 
 }  // namespace arapgs::py_bind

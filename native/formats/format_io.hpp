@@ -4,7 +4,9 @@
 // format can hold (write_scene cuts it first) and writes through a temporary name.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/gaussian_scene.hpp"
 #include "formats/scene_file.hpp"
@@ -23,6 +25,8 @@ GaussianScene read_spz(const std::string& path, SceneReadInfo& info, DecodeBudge
 GaussianScene decode_spz_bytes(const uint8_t* data, size_t size, const std::string& path, SceneReadInfo& info,
                                DecodeBudget& budget);
 void write_spz(const GaussianScene& scene, const std::string& path, int version);
+// The bytes of an SPZ file of `scene` (version 2, 3 or 4; v2 only inside glTF), `path` named in errors.
+std::vector<uint8_t> encode_spz_bytes(const GaussianScene& scene, const std::string& path, int version);
 
 GaussianScene read_sog(const std::string& path, int lod_level, SceneReadInfo& info, DecodeBudget& budget);
 void write_sog(const GaussianScene& scene, const std::string& path);
@@ -30,8 +34,11 @@ void write_sog(const GaussianScene& scene, const std::string& path);
 // glTF 2.0 with KHR_gaussian_splatting: a .glb, or a .gltf with its .bin beside it
 // (data URIs are read, not written). `short_rotation` stores quaternions as normalized
 // signed shorts instead of floats.
+// `spz` writes the primitive compressed with KHR_gaussian_splatting_compression_spz_2 (draft): one
+// SPZ version 2 blob (the version the draft names) in a buffer view.
 struct GltfWriteOptions {
   bool short_rotation = false;
+  bool spz = false;
 };
 GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudget& budget);
 void write_gltf(const GaussianScene& scene, const std::string& path, const GltfWriteOptions& options);

@@ -7,6 +7,9 @@
 // clamped to [0, 1] and decoded from sRGB to linear, opacity as alpha), and POSITION's
 // min/max, which glTF requires. Each attribute is computed into one reused buffer and
 // written out before the next, so the writer holds one attribute at a time.
+// With GltfWriteOptions::spz the primitive is KHR_gaussian_splatting_compression_spz_2 (draft):
+// one SPZ version 2 blob (formats/spz_write.cpp, SPZ's own axes inside, as the draft's LUF
+// pack option gives) in buffer view 0, the attributes' accessors without buffer views.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -196,6 +199,50 @@ std::string document(const GaussianScene& s, const std::vector<Segment>& segment
   return doc.dump();
 }
 
+// The document of an SPZ-compressed primitive: accessors that describe the decoded attributes
+// (float; POSITION with the bounds glTF requires) and no buffer view of their own.
+std::string spz_document(const GaussianScene& s, const std::string& bin_uri, size_t blob_bytes) {
+  json accessors = json::array(), attributes = json::object();
+  auto add = [&](const std::string& semantic, const char* type) {
+    json accessor = {{"componentType", kFloat}, {"count", s.count}, {"type", type}};
+    if (accessors.empty()) accessor["min"] = position_bounds(s, false), accessor["max"] = position_bounds(s, true);
+    attributes[semantic] = accessors.size();
+    accessors.push_back(std::move(accessor));
+  };
+  add(kPosition, "VEC3");
+  add(kRotation, "VEC4");
+  add(kScale, "VEC3");
+  add(kOpacity, "SCALAR");
+  add(sh_attribute(0, 0), "VEC3");
+  for (int l = 1; l <= s.sh_degree; ++l)
+    for (int c = 0; c < 2 * l + 1; ++c) add(sh_attribute(l, c), "VEC3");
+  json buffer = {{"byteLength", blob_bytes}};
+  if (!bin_uri.empty()) buffer["uri"] = bin_uri;
+  const json doc = {
+      {"asset", {{"version", "2.0"}, {"generator", "ARAP-GS"}}},
+      {"extensionsUsed", {kSplatExtension, kSpzExtension}},
+      {"extensionsRequired", {kSpzExtension}},  // no uncompressed fallback: a reader must decode it
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", attributes},
+            {"mode", kPoints},
+            {"extensions",
+             {{kSplatExtension,
+               {{"kernel", "ellipse"},
+                {"colorSpace", "srgb_rec709_display"},
+                {"projection", "perspective"},
+                {"sortingMethod", "cameraDistance"},
+                {"extensions", {{kSpzExtension, {{"bufferView", 0}}}}}}}}}}}}}}},
+      {"buffers", {buffer}},
+      {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", blob_bytes}}}},
+      {"accessors", accessors},
+  };
+  return doc.dump();
+}
+
 void check_writable(const GaussianScene& s, const std::string& path) {
   if (s.count == 0)
     throw InputError(path + ": a glTF file of 0 splats cannot be written (glTF accessors hold at least one element)");
@@ -246,6 +293,24 @@ std::string uri_of(const std::string& name) {
 
 void write_gltf(const GaussianScene& scene, const std::string& path, const GltfWriteOptions& options) {
   check_writable(scene, path);
+  if (options.spz) {
+    const std::vector<uint8_t> blob = encode_spz_bytes(scene, path, 2);
+    if (!ends_with_gltf(path)) {
+      GlbWriter glb(path, spz_document(scene, "", blob.size()), padded4(blob.size()));
+      glb.write_piece(blob.data(), blob.size());
+      glb.commit();
+      return;
+    }
+    const std::string bin_path = bin_name(path);
+    AtomicFile bin(bin_path);
+    bin.write(blob.data(), blob.size());
+    bin.commit();
+    const std::string text = spz_document(scene, uri_of(basename_of(bin_path)), blob.size());
+    AtomicFile json_file(path);
+    json_file.write(text.data(), text.size());
+    json_file.commit();
+    return;
+  }
   const std::vector<Segment> segments = segments_for(scene, options.short_rotation);
   size_t bin_bytes = 0;
   for (const Segment& s : segments) bin_bytes += padded4(s.bytes);

@@ -138,7 +138,7 @@ void write_scene(const GaussianScene& scene, const std::string& path, const Scen
       write_spz(s, path, options.spz_version);
       break;
     case SceneFormat::Sog: write_sog(s, path); break;
-    case SceneFormat::Gltf: write_gltf(s, path, GltfWriteOptions{options.gltf_short_rotation}); break;
+    case SceneFormat::Gltf: write_gltf(s, path, GltfWriteOptions{options.gltf_short_rotation, options.gltf_spz}); break;
   }
 }
 

@@ -44,6 +44,8 @@ struct SceneWriteOptions {
   int spz_version = 4;
   // glTF only: quaternions as normalized signed shorts (docs/conventions.md has the bound)
   bool gltf_short_rotation = false;
+  // glTF only: the primitive SPZ-compressed (KHR_gaussian_splatting_compression_spz_2, draft)
+  bool gltf_spz = false;
 };
 
 void write_scene(const GaussianScene& scene, const std::string& path, const SceneWriteOptions& options);

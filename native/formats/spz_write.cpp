@@ -58,7 +58,7 @@ void check_finite(const GaussianScene& s, const std::string& path) {
                          "; SPZ cannot store NaN or Inf");
 }
 
-Encoded encode(const GaussianScene& s, const std::string& path) {
+Encoded encode(const GaussianScene& s, const std::string& path, int version) {
   check_finite(s, path);
   const int64_t n = s.count;
   const int m = s.sh_rest_per_channel();
@@ -79,7 +79,7 @@ Encoded encode(const GaussianScene& s, const std::string& path) {
                      " is beyond SPZ's 24-bit fixed point (|x| < 2^23)");
   const float position_scale = std::ldexp(1.0f, e.fractional_bits);
 
-  const AttributeSizes per = attribute_sizes(3, s.sh_degree);
+  const AttributeSizes per = attribute_sizes(version == 2 ? 2 : 3, s.sh_degree);
   const size_t sizes[6] = {per.position, per.alpha, per.color, per.scale, per.rotation, per.sh};
   for (int a = 0; a < 6; ++a) e.streams[a].resize(sizes[a] * static_cast<size_t>(n));
   uint8_t* pos = e.streams[0].data();
@@ -109,6 +109,11 @@ Encoded encode(const GaussianScene& s, const std::string& path) {
     } else {
       q[0] = q[1] = q[2] = 0, q[3] = 1;
     }
+    if (version == 2) {
+      // v2: x, y, z of the quaternion with w >= 0, each (c + 1) * 127.5 in a byte.
+      const float w_sign = q[3] < 0 ? -1.0f : 1.0f;
+      for (int k = 0; k < 3; ++k) rot[i * 3 + k] = to_u8((q[k] * w_sign + 1.0f) * 127.5f);
+    } else {
     int big = 0;
     for (int k = 1; k < 4; ++k)
       if (std::fabs(q[k]) > std::fabs(q[big])) big = k;
@@ -122,6 +127,7 @@ Encoded encode(const GaussianScene& s, const std::string& path) {
     }
     uint8_t* rb = rot + i * 4;
     rb[0] = comp & 0xff, rb[1] = (comp >> 8) & 0xff, rb[2] = (comp >> 16) & 0xff, rb[3] = (comp >> 24) & 0xff;
+    }
 
     const float* rest = s.f_rest.data() + i * 3 * m;
     uint8_t* out = sh + i * 3 * m;  // coefficient-major, channel fastest
@@ -139,24 +145,24 @@ void put(std::vector<uint8_t>& out, T v) {
   std::memcpy(out.data() + at, &v, sizeof(T));
 }
 
-void write_v3(const GaussianScene& s, const Encoded& e, AtomicFile& file) {
+// v2 and v3: the 16-byte header and the attribute blocks in one gzip stream.
+void write_legacy(const GaussianScene& s, const Encoded& e, int version, std::vector<uint8_t>& out) {
   std::vector<uint8_t> raw;
   size_t total = kLegacyHeaderBytes;
   for (const auto& stream : e.streams) total += stream.size();
   raw.reserve(total);
   put<uint32_t>(raw, kMagic);
-  put<uint32_t>(raw, 3);
+  put<uint32_t>(raw, static_cast<uint32_t>(version));
   put<uint32_t>(raw, static_cast<uint32_t>(s.count));
   put<uint8_t>(raw, static_cast<uint8_t>(s.sh_degree));
   put<uint8_t>(raw, static_cast<uint8_t>(e.fractional_bits));
   put<uint8_t>(raw, 0);  // flags: not antialiased, no extensions
   put<uint8_t>(raw, 0);  // reserved
   for (const auto& stream : e.streams) raw.insert(raw.end(), stream.begin(), stream.end());
-  const std::vector<uint8_t> packed = gzip_parallel(raw.data(), raw.size(), kGzipLevel);
-  file.write(packed.data(), packed.size());
+  out = gzip_parallel(raw.data(), raw.size(), kGzipLevel);
 }
 
-void write_v4(const GaussianScene& s, const Encoded& e, AtomicFile& file) {
+void write_v4(const GaussianScene& s, const Encoded& e, std::vector<uint8_t>& out) {
   std::vector<uint8_t> compressed[6];
 #pragma omp parallel for schedule(dynamic, 1)
   for (int a = 0; a < 6; ++a)
@@ -178,23 +184,32 @@ void write_v4(const GaussianScene& s, const Encoded& e, AtomicFile& file) {
     put<uint64_t>(head, compressed[a].size());
     put<uint64_t>(head, e.streams[a].size());
   }
-  file.write(head.data(), head.size());
+  out = std::move(head);
   for (const auto& c : compressed)
-    if (!c.empty()) file.write(c.data(), c.size());
+    if (!c.empty()) out.insert(out.end(), c.begin(), c.end());
 }
 
 }  // namespace
 
-void write_spz(const GaussianScene& scene, const std::string& path, int version) {
-  if (version != 3 && version != 4)
-    throw InputError(path + ": SPZ version " + std::to_string(version) + " cannot be written (3 or 4)");
+std::vector<uint8_t> encode_spz_bytes(const GaussianScene& scene, const std::string& path, int version) {
+  if (version < 2 || version > 4)
+    throw InputError(path + ": SPZ version " + std::to_string(version) + " cannot be written (2, 3 or 4)");
   if (scene.sh_degree > 3) throw InputError(path + ": SH degree above 3 cannot be written to SPZ here");
   if (scene.count > 0xffffffffLL)
     throw InputError(path + ": " + std::to_string(scene.count) + " Gaussians are more than SPZ's 32-bit count");
-  const Encoded e = encode(scene, path);
+  const Encoded e = encode(scene, path, version);
+  std::vector<uint8_t> out;
+  if (version == 4) write_v4(scene, e, out);
+  else write_legacy(scene, e, version, out);
+  return out;
+}
+
+void write_spz(const GaussianScene& scene, const std::string& path, int version) {
+  if (version != 3 && version != 4)
+    throw InputError(path + ": SPZ version " + std::to_string(version) + " cannot be written (3 or 4)");
+  const std::vector<uint8_t> bytes = encode_spz_bytes(scene, path, version);
   AtomicFile file(path);
-  if (version == 3) write_v3(scene, e, file);
-  else write_v4(scene, e, file);
+  file.write(bytes.data(), bytes.size());
   file.commit();
 }
 

@@ -27,6 +27,8 @@ def add_parser(sub):
     p.add_argument("--spz-version", metavar="V", type=int, default=4, choices=[3, 4], help="SPZ version (4)")
     p.add_argument("--gltf-rotation", choices=["float", "short"], default="float",
                    help="glTF output: quaternions as floats (exact) or normalized 16-bit integers (float)")
+    p.add_argument("--gltf-compression", choices=["none", "spz"], default="none",
+                   help="glTF output: the splats as one SPZ blob (draft KHR_gaussian_splatting_compression_spz_2)")
     p.add_argument("--ascii", action="store_true", help="PLY output: write ASCII")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
     add_max_gaussians(p)
@@ -48,7 +50,8 @@ def run(args):
     progress.message(f"{scene.count} Gaussians, SH degree {scene.sh_degree} ({read['detail'] or read['format']})")
     t1 = time.perf_counter()
     save_splats(scene, args.output, format=args.format, sh_degree=args.sh_degree, ascii=args.ascii,
-                spz_version=args.spz_version, gltf_rotation=args.gltf_rotation)
+                spz_version=args.spz_version, gltf_rotation=args.gltf_rotation,
+                gltf_compression=args.gltf_compression)
     print(json.dumps({"input": {"path": args.input, "format": read["format"], "detail": read["detail"],
                                 "dropped_nonfinite": read["dropped_nonfinite"], "lod_levels": read["lod_levels"]},
                       "output": {"path": args.output, "format": args.format or _output_format(args.output)},
