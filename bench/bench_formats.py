@@ -11,8 +11,9 @@ Ours: medians of whole calls through the Python API (arap_gs.load_splats / save_
 to scene and scene to file, page cache warm. splat-transform: it has no in-process API here, so
 each of its figures is a CLI run minus the same CLI run with nothing to do in that step:
 read = `IN null` minus `tiny.ply null` (Node start-up and module loading), write = `source.ply
-OUT` minus `source.ply null` (its reading of the source). It cannot write .splat. Ratio =
-splat-transform's time / ours.
+OUT` minus `source.ply null` (its reading of the source). It cannot write .splat and cannot read
+GLB (it writes GLB: for glTF only its write is timed). Ratio = splat-transform's time / ours.
+``--formats gltf,spz v4`` runs some formats only (and writes to --out, which then holds those).
 """
 
 import argparse
@@ -42,7 +43,9 @@ FORMATS = [
     ("spz v4", ".spz", {"spz_version": 4}, ["--spz-version", "4"]),
     ("spz v3", ".spz", {"spz_version": 3}, ["--spz-version", "3"]),
     ("sog", ".sog", {}, ["-g", "cpu"]),
+    ("gltf", ".glb", {}, []),
 ]
+UNREADABLE_BY_THEM = {"gltf"}  # splat-transform 2.7.1 writes GLB but has no GLB reader
 
 
 def tiled_scene(source, count, seed=0):
@@ -90,6 +93,7 @@ def main(argv=None):
     p.add_argument("--out", default=str(ROOT / "bench" / "results" / "formats.json"))
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--count", type=int, default=1_000_000)
+    p.add_argument("--formats", help="comma-separated names of FORMATS to run (default: all)")
     p.add_argument("--their-timeout", type=int, default=300,
                    help="seconds splat-transform may take to write SOG before it is stopped (default 300)")
     args = p.parse_args(argv)
@@ -104,15 +108,20 @@ def main(argv=None):
         startup = cli_seconds(tool, [tiny, "null"], args.repeats)
         their_source_read = cli_seconds(tool, [source, "null"], args.repeats)
         cases = []
+        chosen = None if not args.formats else set(args.formats.split(","))
         for name, ending, options, their_options in FORMATS:
+            if chosen is not None and name not in chosen:
+                continue
             path = work / ("ours" + ending)
             t_write = median_seconds(lambda: arap_gs.save_splats(scene, path, **options), args.repeats)[0]
             t_read = median_seconds(lambda: arap_gs.load_splats(path), args.repeats)[0]
             case = {"format": name, "count": len(scene), "sh_degree": min(scene.sh_degree, 0 if name == "splat" else 3),
                     "bytes": os.path.getsize(path), "ours_write_s": t_write, "ours_read_s": t_read}
-            their_read = cli_seconds(tool, [path, "null"], args.repeats) - startup
-            case["splat_transform_read_s"] = their_read
-            case["read_ratio"] = their_read / t_read
+            their_read = None
+            if name not in UNREADABLE_BY_THEM:
+                their_read = cli_seconds(tool, [path, "null"], args.repeats) - startup
+                case["splat_transform_read_s"] = their_read
+                case["read_ratio"] = their_read / t_read
             if their_options is not None:
                 theirs = work / ("theirs" + ending)
                 # Its SOG writer runs k-means on the CPU here (-g cpu): one run, with a time limit.
@@ -129,12 +138,13 @@ def main(argv=None):
                     case["splat_transform_bytes"] = os.path.getsize(theirs)
             cases.append(case)
             print(f"{name:15s} write {t_write:6.3f} s  read {t_read:6.3f} s  | splat-transform read "
-                  f"{their_read:6.3f} s" + (f" write {case['splat_transform_write_s']}"
+                  + (f"{their_read:6.3f} s" if their_read is not None else "(none)") + (f" write {case['splat_transform_write_s']}"
                                             if their_options is not None else ""), flush=True)
         write_results(args.out, "splat formats: read and write, 1M Gaussians", cases,
                       {"scene": "fruit_drops_minimal.ply tiled, copies jittered (SH degree 3)",
                        "splat_transform": {"version": "2.7.1", "startup_s": startup,
-                                           "source_ply_read_s": their_source_read}})
+                                           "source_ply_read_s": their_source_read},
+                       "load_average_at_end": os.getloadavg()})
     finally:
         shutil.rmtree(work, ignore_errors=True)
 
