@@ -19,7 +19,7 @@ bl_info = {
     "author": "ARAP-GS developers",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "View3D > Sidebar > ARAP-GS; File > Import/Export > Gaussian Splat (.ply, .spz, .sog, .splat)",
+    "location": "View3D > Sidebar > ARAP-GS; File > Import/Export > Gaussian Splat (.ply, .spz, .sog, .splat, .glb)",
     "description": "Drag empties to deform 3D Gaussian Splatting scenes as rigidly as possible",
     "category": "Object",
 }

@@ -10,11 +10,11 @@ def add_parser(sub):
                                    "for) and writes it to the output pattern, the run of # replaced by the frame "
                                    "number. A frame already written is skipped (files appear only once complete), "
                                    "so an interrupted run resumes. The input is never modified.")
-    p.add_argument("scene", metavar="SCENE", help="the rest scene: PLY, compressed PLY, .splat, SPZ or SOG")
+    p.add_argument("scene", metavar="SCENE", help="the rest scene: PLY, compressed PLY, .splat, SPZ, SOG or glTF")
     p.add_argument("--track", required=True, metavar="TRACK.json", help="the animated edit (docs/animation.md)")
     out = p.add_mutually_exclusive_group(required=True)
     out.add_argument("-o", "--output", metavar="NAME_####.EXT",
-                     help="numbered outputs; the extension picks the format (.ply, .compressed.ply, .splat, .spz, .sog)")
+                     help="numbered outputs; the extension picks the format (.ply, .compressed.ply, .splat, .spz, .sog, .glb, .gltf)")
     out.add_argument("--bake", metavar="FOLDER", help="bake into this bake cache folder instead of writing splat files")
     p.add_argument("--start", type=int, metavar="FRAME", help="first frame to make (default: the track's first)")
     p.add_argument("--end", type=int, metavar="FRAME", help="last frame to make (default: the track's last)")

@@ -9,10 +9,10 @@ def add_parser(sub):
     p = sub.add_parser("deform", help="apply an edit recipe (handles, anchors, parameters) to a scene",
                        description="Deforms SCENE.ply as rigidly as possible so that its handles reach their "
                                    "targets, and writes the result (the input is never modified).")
-    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ, SOG or glTF")
     p.add_argument("--recipe", required=True, metavar="EDIT.json", help="the edit (see docs/recipes.md)")
     p.add_argument("-o", "--output", required=True, metavar="OUT",
-                   help="the edited scene; its name picks the format (.ply, .compressed.ply, .splat, .spz, .sog)")
+                   help="the edited scene; its name picks the format (.ply, .compressed.ply, .splat, .spz, .sog, .glb, .gltf)")
     p.add_argument("--report", metavar="REPORT.json", help="write parameters, timings, energies and counts")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
     add_max_gaussians(p)

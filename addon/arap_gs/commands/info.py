@@ -7,7 +7,7 @@ from ._util import add_max_gaussians
 
 def add_parser(sub):
     p = sub.add_parser("info", help="print a JSON summary of a scene (count, SH degree, bounds)")
-    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ, SOG or glTF")
     p.add_argument("--lod-level", metavar="L", type=int, help="SOG level-of-detail sets: the level (default finest)")
     p.add_argument("--drop-nonfinite", action="store_true", help="drop Gaussians with NaN/Inf values")
     add_max_gaussians(p)

@@ -21,7 +21,7 @@ def add_parser(sub):
         help="render a scene from a dataset camera or from orbit cameras to PNG/JPEG/EXR",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ or SOG")
+    p.add_argument("scene", metavar="SCENE", help="a splat scene: PLY, compressed PLY, .splat, SPZ, SOG or glTF")
     p.add_argument("-o", "--output", metavar="OUT.png", required=True,
                    help="image to write (.png, .jpg, .exr); with --orbit the stem of the numbered images")
     views = p.add_mutually_exclusive_group(required=True)
