@@ -43,7 +43,7 @@ def assert_same_geometry(a, b, pos_atol=2e-5, sh_atol=2e-5):
     np.testing.assert_allclose(a.f_rest, b.f_rest, atol=sh_atol)
 
 
-@pytest.mark.parametrize("interpolation", ["rigid", "affine"])
+@pytest.mark.parametrize("interpolation", ["rigid", "affine", "adaptive"])
 def test_a_rigid_motion_of_every_handle_moves_every_gaussian_by_that_motion(interpolation):
     rng = np.random.default_rng(1)
     scene = random_scene(3000, degree=3, seed=1)
@@ -209,7 +209,7 @@ def test_a_resolve_with_moved_handles_reuses_the_factorisation():
     assert np.abs(out.means - scene.means).max() > 0.1
 
 
-@pytest.mark.parametrize("interpolation", ["rigid", "affine", "paper"])
+@pytest.mark.parametrize("interpolation", ["rigid", "affine", "adaptive", "paper"])
 def test_apply_parts_write_what_they_say(interpolation):
     """'positions' writes means; 'pose' means, rotations and log-scales as 'all' does, SH untouched."""
     scene = bar_scene(3000)
@@ -237,7 +237,7 @@ def test_affine_mode_stretches_covariances_rigid_mode_keeps_sizes():
         {"kind": "drag", "center": [-0.9, 0, 0], "radius": 0.2, "translate": [-0.5, 0, 0]},
         {"kind": "drag", "center": [0.9, 0, 0], "radius": 0.2, "translate": [0.5, 0, 0]}]}
     middle = np.abs(scene.means[:, 0]) < 0.3
-    rigid, _ = arap_gs.deform(scene, recipe)
+    rigid, _ = arap_gs.deform(scene, dict(recipe, interpolation="rigid"))
     np.testing.assert_allclose(rigid.log_scales, scene.log_scales, atol=1e-6)
     recipe["interpolation"] = "affine"
     affine, _ = arap_gs.deform(scene, recipe)
@@ -263,7 +263,7 @@ def test_progress_is_reported_and_cancellation_leaves_the_scene_untouched():
     ({"nodes": 1}, r"recipe.nodes: must be in 2..2147483648, got 1"),
     ({"k": 2.5}, "recipe.k: must be an integer"),
     ({"weights": "cot"}, "recipe.weights: must be one of gaussian, uniform"),
-    ({"interpolation": "linear"}, "recipe.interpolation: must be one of affine, paper, rigid"),
+    ({"interpolation": "linear"}, "recipe.interpolation: must be one of adaptive, affine, paper, rigid"),
     ({"temperature": 0}, "recipe.temperature: must be > 0"),
     ({"region": {"box_min": [0, 0, 0]}}, "recipe.region: needs 'box_min' and 'box_max'"),
     ({"region": {"box_min": [1, 0, 0], "box_max": [0, 1, 1]}}, "box_min must be <= box_max"),
@@ -286,7 +286,7 @@ def test_recipe_errors_name_the_key(recipe, message):
 def test_recipe_files_and_defaults(tmp_path):
     full = arap_gs.validate_recipe({})
     assert (full["nodes"], full["k"], full["k_interp"], full["iterations"]) == (16384, 32, 8, 16)
-    assert (full["weights"], full["interpolation"], full["seed"]) == ("gaussian", "rigid", 0)
+    assert (full["weights"], full["interpolation"], full["seed"]) == ("gaussian", "adaptive", 0)
     path = tmp_path / "r.json"
     path.write_text("{not json")
     with pytest.raises(ValueError, match="r.json: not valid JSON"):

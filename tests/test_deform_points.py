@@ -9,7 +9,7 @@ from helpers import bar_scene, random_rotation, random_scene
 from test_deform import bend_recipe, rigid_recipe
 
 
-@pytest.mark.parametrize("interpolation", ["paper", "rigid", "affine"])
+@pytest.mark.parametrize("interpolation", ["paper", "rigid", "affine", "adaptive"])
 def test_points_at_the_gaussians_move_as_the_gaussians_do(interpolation):
     scene = bar_scene(4000)
     d = arap_gs.Deformer(scene, bend_recipe(scene, interpolation=interpolation))

@@ -7,6 +7,10 @@ base, so the base's Gaussians and vertices are copied bit for bit.
            arc of the limb's length would put it
   stretch  the top handle pulled along the limb by half its length (x 1.5)
   twist    the top handle turned by 90 degrees about the limb's axis
+The extended set (EXTENDED; interpolations.py measures all of them, so no setting is chosen on one
+figure): stretch_x1.25, stretch_x2 and compress_x0.7 (the top pulled or pushed along the limb to
+that factor of its length above the foot), bend_90 (the bend at 90 degrees), and two_handles (the
+top stretched x 1.25 while a second handle at mid-height is carried sideways by 0.15 of the length).
 """
 
 import numpy as np
@@ -14,6 +18,7 @@ import numpy as np
 import arap_gs
 
 EDITS = ("bend", "stretch", "twist")
+EXTENDED = EDITS + ("stretch_x1.25", "stretch_x2", "compress_x0.7", "bend_90", "two_handles")
 
 
 def limb_frame(mesh):
@@ -30,6 +35,9 @@ def recipe(name, mesh, nodes=2048, degrees=None):
     ball = radius + 0.05 * length
     d = float(grip[2] - anchor[2])
     drag = {"kind": "drag", "center": grip.tolist(), "radius": 0.12 * length + 0.5 * radius}
+    handles = [{"kind": "anchor", "center": anchor.tolist(), "radius": ball}, drag]
+    if name == "bend_90":
+        name, degrees = "bend", 90.0
     if name == "bend":
         degrees = 60.0 if degrees is None else float(degrees)
         theta = np.radians(degrees)
@@ -38,18 +46,24 @@ def recipe(name, mesh, nodes=2048, degrees=None):
         rho = d / theta if theta else 0.0
         moved = anchor + [0, -rho * (1 - np.cos(theta)), rho * np.sin(theta)] if theta else grip
         drag.update(translate=(moved - grip).tolist(), rotate={"axis": [1, 0, 0], "degrees": degrees})
-    elif name == "stretch":
-        drag.update(translate=[0.0, 0.0, 0.5 * (float(grip[2]) - float(foot[2]))])
+    elif name == "stretch" or name.startswith(("stretch_x", "compress_x")):
+        factor = 1.5 if name == "stretch" else float(name.partition("_x")[2])
+        drag.update(translate=[0.0, 0.0, (factor - 1.0) * (float(grip[2]) - float(foot[2]))])
+    elif name == "two_handles":
+        drag.update(translate=[0.0, 0.0, 0.25 * (float(grip[2]) - float(foot[2]))])
+        middle = 0.5 * (anchor + grip)
+        handles.append({"kind": "drag", "center": middle.tolist(), "radius": ball,
+                        "translate": [0.15 * length, 0.0, 0.125 * (float(grip[2]) - float(foot[2]))]})
     elif name == "twist":
         drag.update(translate=[0.0, 0.0, 0.0], rotate={"axis": [0, 0, 1], "degrees": 90.0 if degrees is None
                                                         else float(degrees)})
     else:
-        raise ValueError(f"edit: expected one of {EDITS}, got {name!r}")
+        raise ValueError(f"edit: expected one of {EXTENDED}, got {name!r}")
     reach = 3 * radius + length
     return {"nodes": nodes, "k": 16, "k_interp": 8, "iterations": 30, "interpolation": "rigid",
             "region": {"box_min": [top[0] - reach, top[1] - reach, float(foot[2])],
                        "box_max": [top[0] + reach, top[1] + reach, float(top[2]) + length]},
-            "handles": [{"kind": "anchor", "center": anchor.tolist(), "radius": ball}, drag]}
+            "handles": handles}
 
 
 def handle_points(rec):

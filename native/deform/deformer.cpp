@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "deform/node_sampling.hpp"
+#include "deform/stretch_blend.hpp"
 #include "spatial/knn.hpp"
 #include "spatial/morton.hpp"
 
@@ -135,7 +136,8 @@ void Deformer::build_graph() {
                 {"largest_piece", *std::max_element(pieces.size.begin(), pieces.size.end())}};
   node_index_ = std::make_unique<KnnIndex>(xyz.data(), static_cast<int64_t>(node_ids_.size()));
   solver_ = std::make_unique<ArapSolver>(std::move(rest), std::move(graph));
-  if (recipe_.interpolation == InterpolationMode::Affine) affine_fit_ = std::make_unique<NodeAffineFit>(*solver_);
+  if (recipe_.interpolation == InterpolationMode::Affine || recipe_.interpolation == InterpolationMode::Adaptive)
+    affine_fit_ = std::make_unique<NodeAffineFit>(*solver_);
   motions_.resize(node_ids_.size());
   for (size_t i = 0; i < motions_.size(); ++i) motions_[i].rest = motions_[i].position = solver_->rest()[i];
 }
@@ -164,6 +166,7 @@ void Deformer::update_motions() {
     motions_[i].linear = R[i];
   }
   if (affine_fit_) affine_fit_->fit(*solver_, motions_);
+  if (recipe_.interpolation == InterpolationMode::Adaptive) adapt_node_stretch(motions_, solver_->graph(), StretchRange{});
 }
 
 std::string Deformer::solve(const std::vector<Handle>& handles, bool warm_start) {

@@ -61,10 +61,23 @@ Eigen::Vector3d blend_position(const std::vector<NodeMotion>& nodes, const int32
     switch (mode) {
       case InterpolationMode::Paper: q += double(w[j]) * (nd.position - nd.rest); break;
       case InterpolationMode::Rigid: q += double(w[j]) * (nd.rotation * (p - nd.rest) + nd.position); break;
-      case InterpolationMode::Affine: q += double(w[j]) * (nd.linear * (p - nd.rest) + nd.position); break;
+      case InterpolationMode::Affine:
+      case InterpolationMode::Adaptive: q += double(w[j]) * (nd.linear * (p - nd.rest) + nd.position); break;
     }
   }
   return mode == InterpolationMode::Paper ? Eigen::Vector3d(q + p) : q;
+}
+
+// Adaptive mode: F = sum_i w_i S~_i over the Gaussian's nodes; false (F untouched) when none of
+// them stretches, so that the Gaussian moves exactly as in the rigid mode.
+bool blended_stretch(const std::vector<NodeMotion>& nodes, const int32_t* idx, const float* w, int k,
+                     Eigen::Matrix3d& F) {
+  bool any = false;
+  for (int j = 0; j < k; ++j) any |= nodes[idx[j]].stretched && w[j] > 0;
+  if (!any) return false;
+  F.setZero();
+  for (int j = 0; j < k; ++j) F += double(w[j]) * nodes[idx[j]].stretch;
+  return true;
 }
 
 // Positions in `gaussians` (indices into the scene) in the Morton order of their means.
@@ -147,9 +160,13 @@ void interpolate_gaussians(const GaussianBinding& b, const std::vector<NodeMotio
     float* sh = per_channel ? &out.f_rest[static_cast<size_t>(g) * 3 * per_channel] : nullptr;
     if (&out != &rest && per_channel)
       std::memcpy(sh, &rest.f_rest[static_cast<size_t>(g) * 3 * per_channel], 3 * per_channel * sizeof(float));
+    const bool stretched = mode == InterpolationMode::Adaptive && blended_stretch(nodes, idx, w, k, F);
     if (mode == InterpolationMode::Affine) {
       const Eigen::Matrix3d R_F = rotation_part(F, q_blend).toRotationMatrix();
       transform_gaussian_linear(F, R_F, q_in, ls_in, &out.rotations[4 * g], &out.log_scales[3 * g], sh, per_channel);
+    } else if (stretched) {
+      const Eigen::Matrix3d R = q_blend.toRotationMatrix();
+      transform_gaussian_linear(R * F, R, q_in, ls_in, &out.rotations[4 * g], &out.log_scales[3 * g], sh, per_channel);
     } else {
       rotate_gaussian(q_blend, q_blend.toRotationMatrix(), q_in, &out.rotations[4 * g], sh, per_channel);
       if (&out != &rest) std::memcpy(&out.log_scales[3 * g], ls_in, sizeof ls_in);

@@ -7,6 +7,9 @@
 //           q' = q_blend ⊗ q with sign-aligned, normalised node quaternions
 //   affine: p' = sum_i w_i (F_i (p - p_i) + p'_i), Sigma' = F Sigma F^T with F = sum_i w_i F_i,
 //           F_i the least-squares linear map of node i's neighbourhood (stretch changes scales)
+//   adaptive: affine's positions with linear_i = R_i S~_i, where each node takes F_i's stretch only
+//           as far as it really stretches (stretch_blend.hpp), rigid elsewhere;
+//           Sigma' = F Sigma F^T with F = R_blend sum_i w_i S~_i, SH rotated by R_blend
 // rigid and affine use w_i = (1 - d_i / d_max)^2 normalised, d_max the distance
 // to the (k+1)-th nearest node: smooth, and zero as a node leaves the k nearest.
 // SH bands 1..3 are rotated by each Gaussian's blended rotation.
@@ -23,7 +26,7 @@ namespace arapgs {
 
 class KnnIndex;
 
-enum class InterpolationMode { Paper, Rigid, Affine };
+enum class InterpolationMode { Paper, Rigid, Affine, Adaptive };
 
 // What an apply writes: the means only; the pose (means, rotations, log-scales; SH left as
 // they are, for live previews); or the pose and the rotated SH.
@@ -35,7 +38,9 @@ struct NodeMotion {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // R_i
   Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();
-  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();    // F_i (affine mode), else R_i
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();    // F_i (affine mode), R_i S~_i (adaptive), else R_i
+  Eigen::Matrix3d stretch = Eigen::Matrix3d::Identity();   // S~_i (adaptive mode)
+  bool stretched = false;                                  // adaptive: S~_i is not the identity
 };
 
 // Each bound Gaussian's nodes and weights, computed once per edit.

@@ -132,6 +132,7 @@ const char* interpolation_name(InterpolationMode m) {
     case InterpolationMode::Paper: return "paper";
     case InterpolationMode::Rigid: return "rigid";
     case InterpolationMode::Affine: return "affine";
+    case InterpolationMode::Adaptive: return "adaptive";
   }
   return "?";
 }
@@ -151,8 +152,11 @@ EditRecipe parse_recipe(const std::string& text, const std::string& source) {
     r.weights = get_choice(j["weights"], at("weights"), {"uniform", "gaussian"}) == "uniform" ? EdgeWeights::Uniform
                                                                                                : EdgeWeights::Gaussian;
   if (j.contains("interpolation")) {
-    const std::string m = get_choice(j["interpolation"], at("interpolation"), {"paper", "rigid", "affine"});
-    r.interpolation = m == "paper" ? InterpolationMode::Paper : m == "rigid" ? InterpolationMode::Rigid : InterpolationMode::Affine;
+    const std::string m = get_choice(j["interpolation"], at("interpolation"), {"paper", "rigid", "affine", "adaptive"});
+    r.interpolation = m == "paper"    ? InterpolationMode::Paper
+                      : m == "rigid"  ? InterpolationMode::Rigid
+                      : m == "affine" ? InterpolationMode::Affine
+                                      : InterpolationMode::Adaptive;
   }
   if (j.contains("temperature")) {
     r.temperature = get_number(j["temperature"], at("temperature"));

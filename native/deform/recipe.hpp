@@ -20,7 +20,7 @@ struct EditRecipe {
   int iterations = 16;     // ARAP iterations at most
   uint64_t seed = 0;
   EdgeWeights weights = EdgeWeights::Gaussian;
-  InterpolationMode interpolation = InterpolationMode::Rigid;
+  InterpolationMode interpolation = InterpolationMode::Adaptive;  // measured: deformation.md
   double temperature = 1.0;  // paper mode: softmax temperature, scene units
   double tolerance = 1e-4;   // early stop on relative energy decrease
   RotationFit rotation_fit = RotationFit::Iterative;

@@ -98,11 +98,16 @@ class ARAPGS_SplatSettings(bpy.types.PropertyGroup):
         default="gaussian", update=forward(__name__, "_edit_changed"))
     interpolation: EnumProperty(
         name="Interpolation", description="How the nodes' motion is carried to every Gaussian",
-        items=[("rigid", "Rigid", "Blended rigid node motions: Gaussians rotate, sizes are kept"),
-               ("affine", "Affine", "Blended node affine motions: Gaussians stretch with the edit "
-                                    "(for stretches; Rigid keeps bends and twists sharper)"),
-               ("paper", "Paper", "The ARAP-GS paper's softmax blend of node motions")],
-        default="rigid", update=forward(__name__, "_edit_changed"))
+        # Explicit numbers: a .blend stores the number, and files saved before Adaptive existed hold
+        # rigid = 0, affine = 1, paper = 2.
+        items=[("adaptive", "Adaptive", "Rigid node motions, and the affine stretch only where the edit "
+                                        "stretches or compresses: sharp bends and twists, closed stretches",
+                "NONE", 3),
+               ("rigid", "Rigid", "Blended rigid node motions: Gaussians rotate, sizes are kept", "NONE", 0),
+               ("affine", "Affine", "Blended node affine motions: Gaussians stretch and shear with the edit "
+                                    "everywhere", "NONE", 1),
+               ("paper", "Paper", "The ARAP-GS paper's softmax blend of node motions", "NONE", 2)],
+        default="adaptive", update=forward(__name__, "_edit_changed"))
     use_region: BoolProperty(name="Limit to Region",
                              description="Deform only the Gaussians inside a box (local frame)", default=False, update=forward(__name__, "_edit_changed"))
     region_min: FloatVectorProperty(name="Region Min", description="Box corner, in the splat's local frame",
