@@ -89,3 +89,26 @@ def test_mask_dilation_is_a_square():
     m[4, 4] = True
     d = measure.dilate(m, 2)
     assert d.sum() == 25 and d[2:7, 2:7].all()
+
+
+def test_the_extended_edits_move_the_limb_as_their_names_say():
+    mesh = stand_in_mesh()
+    splat = scene_fit.initial_splats({"mesh": mesh, "texture_image": make_texture(64)}, 3000)
+    v = mesh["vertices"]
+    for name, factor in (("stretch_x1.25", 1.25), ("stretch_x2", 2.0), ("compress_x0.7", 0.7)):
+        rec = edits.recipe(name, mesh, nodes=256)
+        lift = rec["handles"][1]["translate"][2]
+        # Inside the drag handle's ball: moved with its translation (within 8 %: at 256 nodes some of
+        # each vertex's 8 nodes lie outside the ball and move less).
+        top = np.linalg.norm(v - rec["handles"][1]["center"], axis=1) < rec["handles"][1]["radius"]
+        _, vertices, _, _ = edits.apply_edit(splat, mesh, rec)
+        np.testing.assert_allclose((vertices - v)[top].mean(axis=0), [0, 0, lift], atol=0.08 * abs(lift))
+        bottom, _, length, _ = edits.limb_frame(mesh)
+        assert lift == pytest.approx((factor - 1) * (rec["handles"][1]["center"][2] - bottom[2] - 0.06 * length))
+    bend_90 = edits.recipe("bend_90", mesh, nodes=256)
+    assert bend_90["handles"][1]["rotate"]["degrees"] == 90.0
+    two = edits.recipe("two_handles", mesh, nodes=256)
+    assert [h["kind"] for h in two["handles"]] == ["anchor", "drag", "drag"]
+    _, vertices, _, _ = edits.apply_edit(splat, mesh, two)
+    middle = np.linalg.norm(v - two["handles"][2]["center"], axis=1) < two["handles"][2]["radius"]
+    assert middle.any() and (vertices - v)[middle, 0].mean() > 0.8 * two["handles"][2]["translate"][0]

@@ -1,7 +1,7 @@
 """(Runs inside Blender.) The benchmark's textured mesh, written as an .npz of triangles with UVs.
 
     blender -b --factory-startup --python bench/edit_gt/blender_mesh.py -- OUT.npz [--mesh PATH]
-            [--texels-per-unit K]
+            [--up z|y|x|-z|-y|-x|longest] [--texels-per-unit K]
 
 Without --mesh: a figure built from Blender primitives (bmesh's cube and cylinder): a flat box base
 and a cylinder "limb" standing on it, its side subdivided into rings so that a bend or twist of
@@ -9,7 +9,12 @@ its vertices is smooth; the cylinder's bottom cap (inside the box) is removed. I
 out here, every chart (the limb's side unrolled, its top cap and each box face projected flat) at
 K texels per scene unit, so the generated texture has one scale everywhere. With --mesh: an OBJ
 or glTF file, joined into one mesh, with its own UVs and first image texture (smart UV project
-when it has no UVs; then the generated texture is used).
+when it has no UVs; then the generated texture is used). The given mesh is imported alone (the
+factory scene's Cube, Camera and Light are removed first), its texture read where the file names it
+(a path relative to the OBJ / MTL or the glTF, or the image packed in a .glb, written out as its
+bytes), and turned so that its limb axis is +z: --up names the file's axis after Blender's import
+(which already turns a Y-up OBJ or glTF to Blender's Z-up; default z), or `longest` takes the
+longest side of its bounding box.
 
 Writes: vertices (V, 3), triangles (F, 3), corner_uv (F, 3, 2), part (V,) (1: limb, 0: base;
 all 0 for a given mesh), texture (a PNG path, or "" for the generated texture), and the limb's
@@ -28,19 +33,41 @@ from mathutils import Matrix
 FIGURE = {"base_size": (1.0, 1.0, 0.3), "limb_radius": 0.28, "limb_length": 1.2, "segments": 96, "rings": 60}
 
 
+UP_AXES = ("z", "y", "x", "-z", "-y", "-x", "longest")
+
+
 def arguments():
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    out, mesh, k = argv[0], None, 200.0
+    out, mesh, k, up = argv[0], None, 200.0, "z"
     i = 1
     while i < len(argv):
         if argv[i] == "--mesh":
             mesh = argv[i + 1]
         elif argv[i] == "--texels-per-unit":
             k = float(argv[i + 1])
+        elif argv[i] == "--up":
+            up = argv[i + 1]
+            if up not in UP_AXES:
+                raise SystemExit(f"blender_mesh.py: --up: expected one of {', '.join(UP_AXES)}, got {up!r}")
         else:
             raise SystemExit(f"blender_mesh.py: unknown argument {argv[i]!r}")
         i += 2
-    return out, mesh, k
+    return out, mesh, k, up
+
+
+def turn_to_z(up, vertices):
+    """The rotation (3, 3) that takes the axis `up` (or, for 'longest', the bounding box's longest
+    side, pointing up) to +z."""
+    if up == "longest":
+        up = "xyz"[int(np.argmax(vertices.max(axis=0) - vertices.min(axis=0)))]
+    sign = -1.0 if up.startswith("-") else 1.0
+    turns = {"z": np.eye(3), "y": np.array([[1, 0, 0], [0, 0, -1], [0, 1, 0]], float),
+             "x": np.array([[0, 0, -1], [0, 1, 0], [1, 0, 0]], float)}
+    R = turns[up.lstrip("-")]
+    if sign < 0:  # half a turn about an axis across the limb first: -axis -> +axis
+        flip = np.diag([1.0, -1.0, -1.0]) if up == "-z" else np.diag([-1.0, -1.0, 1.0])
+        R = R @ flip
+    return R
 
 
 def figure_bmesh():
@@ -113,11 +140,41 @@ def chart_uvs(vertices, triangles, part, k):
     return uv / size
 
 
-def imported_mesh(path, out):
+def clear_scene():
+    """--factory-startup opens the default scene, whose Cube would be imported with the mesh."""
+    for o in list(bpy.data.objects):
+        bpy.data.objects.remove(o, do_unlink=True)
+
+
+def allow_gltf_importer_numpy():
+    """Blender 3.4's glTF importer calls np.bool, an alias numpy 1.24 removed (Debian 12's numpy):
+    give it back the builtin it stood for, as numpy 1.20-1.23 did."""
+    if not hasattr(np, "bool"):
+        np.bool = bool
+
+
+def texture_file(image, mesh_path, out):
+    """A file holding the image's pixels: a packed image's bytes written beside `out`, else the file
+    it was loaded from (a relative name resolved against the mesh's folder, as the importers do)."""
+    if image.packed_file is not None:
+        ext = {"JPEG": ".jpg", "PNG": ".png"}.get(image.file_format, ".png")
+        path = os.path.splitext(out)[0] + "_texture" + ext
+        with open(path, "wb") as f:
+            f.write(image.packed_file.data)
+        return path
+    for candidate in (bpy.path.abspath(image.filepath), os.path.join(os.path.dirname(mesh_path), image.filepath)):
+        if candidate and os.path.isfile(candidate):
+            return os.path.abspath(candidate)
+    raise SystemExit(f"--mesh: {mesh_path}: its texture {image.filepath!r} was not found")
+
+
+def imported_mesh(path, out, up):
     ext = os.path.splitext(path)[1].lower()
+    clear_scene()
     if ext == ".obj":
         bpy.ops.wm.obj_import(filepath=path)
     elif ext in (".gltf", ".glb"):
+        allow_gltf_importer_numpy()
         bpy.ops.import_scene.gltf(filepath=path)
     else:
         raise SystemExit(f"--mesh: expected an .obj, .gltf or .glb file, got {path}")
@@ -131,10 +188,7 @@ def imported_mesh(path, out):
                 continue
             for node in slot.material.node_tree.nodes:
                 if node.type == "TEX_IMAGE" and node.image:
-                    texture = os.path.splitext(out)[0] + "_texture.png"
-                    node.image.filepath_raw = texture
-                    node.image.file_format = "PNG"
-                    node.image.save()
+                    texture = texture_file(node.image, path, out)
                     break
     bpy.ops.object.select_all(action="DESELECT")
     for o in objects:
@@ -156,6 +210,7 @@ def imported_mesh(path, out):
     uv_layer = bm.loops.layers.uv.active
     corner_uv = np.array([[l[uv_layer].uv[:] for l in f.loops] for f in bm.faces], np.float64)
     vertices, triangles = arrays(bm)
+    vertices = vertices @ turn_to_z(up, vertices).T
     lo, hi = vertices.min(axis=0), vertices.max(axis=0)
     centre = 0.5 * (lo + hi)
     limb = {"limb_bottom": [centre[0], centre[1], lo[2] + 0.4 * (hi[2] - lo[2])],
@@ -164,9 +219,9 @@ def imported_mesh(path, out):
 
 
 def main():
-    out, mesh, k = arguments()
+    out, mesh, k, up = arguments()
     if mesh:
-        vertices, triangles, corner_uv, part, texture, limb = imported_mesh(os.path.abspath(mesh), out)
+        vertices, triangles, corner_uv, part, texture, limb = imported_mesh(os.path.abspath(mesh), out, up)
     else:
         bm, part, limb = figure_bmesh()
         vertices, triangles = arrays(bm)

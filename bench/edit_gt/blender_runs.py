@@ -21,8 +21,8 @@ def run_blender(script, args, timeout=1800):
     return proc.stdout
 
 
-def make_mesh(out_npz, mesh_path=None):
-    args = [out_npz] + (["--mesh", mesh_path] if mesh_path else [])
+def make_mesh(out_npz, mesh_path=None, up="z"):
+    args = [out_npz] + (["--mesh", mesh_path, "--up", up] if mesh_path else [])
     run_blender("blender_mesh.py", args)
     return dict(np.load(out_npz))
 

@@ -2,7 +2,7 @@
 the unedited fit's floor: which interpolation is the default is decided here, on all edits at once.
 
     /usr/bin/python3 bench/edit_gt/interpolations.py [--edits bend,stretch,...] [--modes rigid,affine,adaptive]
-                                                     [--out FILE] [--images DIR]
+                                                     [--mesh PATH [--mesh-up AXIS]] [--out FILE] [--images DIR]
 
 For each edit and mode, one arap_gs.Deformer solve moves the fitted splat and the mesh's vertices
 (edits.apply_edit with the recipe's "interpolation" set to the mode, so the truth follows the mode's
@@ -77,18 +77,21 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--edits", default=",".join(edits.EXTENDED))
     ap.add_argument("--modes", default="rigid,affine,adaptive")
+    ap.add_argument("--mesh", help="an OBJ or glTF file instead of the built figure (run.py's --mesh)")
+    ap.add_argument("--mesh-up", default="z", help="its limb axis after Blender's import (run.py's --mesh-up)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "results", "edit_gt_interpolation.json"))
     ap.add_argument("--images", default=os.path.join(ROOT, "docs", "images"))
     args = ap.parse_args()
     cfg = FULL
     start = time.perf_counter()
-    scene = scene_data.build(cfg["size"], cfg["azimuths"], cfg["held_out"], cfg["samples"])
+    scene = scene_data.build(cfg["size"], cfg["azimuths"], cfg["held_out"], cfg["samples"], args.mesh, args.mesh_up)
     fit, fit_rec = scene_fit.fitted(scene, cfg["gaussians"], cfg["fit_iterations"], 0, log)
     os.makedirs(args.images, exist_ok=True)
     modes = args.modes.split(",")
     cases = {name: measure_edit(name, modes, scene, fit, fit_rec["key"], cfg, args.images)
              for name in args.edits.split(",")}
     write_results(args.out, "edit_gt_interpolation", [], {"modes": modes, "nodes": cfg["nodes"],
+                                                          "mesh": args.mesh or "built figure (blender_mesh.py)",
                                                           "load_average": os.getloadavg(),
                                                           "total_s": time.perf_counter() - start, "edits": cases})
     print("| edit | floor | " + " | ".join(modes) + " |")

@@ -2,7 +2,7 @@
 both, and stage 1 (the ARAP edit) and stage 2 (appearance refinement with each prior) measured
 against Blender's renders of the deformed mesh from held-out views.
 
-    /usr/bin/python3 bench/edit_gt/run.py [--quick] [--mesh PATH] [--priors none,esrgan,...]
+    /usr/bin/python3 bench/edit_gt/run.py [--quick] [--mesh PATH [--mesh-up AXIS]] [--priors none,esrgan,...]
                                           [--edits bend,stretch,twist] [--iterations 800] [--out FILE]
 
 Steps (docs/refinement.md, "Ground-truth edit benchmark"):
@@ -148,6 +148,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="tiny sizes: a smoke of every step")
     ap.add_argument("--mesh", help="an OBJ or glTF file instead of the built figure")
+    ap.add_argument("--mesh-up", default="z", help="the mesh's limb axis after Blender's import: z (default), y, x, "
+                                                   "-z, -y, -x, or longest (its bounding box's longest side)")
     ap.add_argument("--priors", help="comma-separated stage-2 settings SPEC[@full|half|reduced][*BLEND] "
                                      f"(default: {','.join(DEFAULT_PRIORS)}, those that load)")
     ap.add_argument("--edits", default=",".join(edit_module.EDITS))
@@ -175,7 +177,7 @@ def main():
         log(f"prior {spec} skipped: {why}")
 
     t0 = time.perf_counter()
-    scene = scene_data.build(cfg["size"], cfg["azimuths"], cfg["held_out"], cfg["samples"], args.mesh)
+    scene = scene_data.build(cfg["size"], cfg["azimuths"], cfg["held_out"], cfg["samples"], args.mesh, args.mesh_up)
     scene_s = time.perf_counter() - t0
     log(f"scene: {len(scene['train_cameras'])} training + {len(scene['held_cameras'])} held-out views "
         f"({scene_s:.0f} s, {scene['path']})")

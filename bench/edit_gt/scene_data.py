@@ -26,14 +26,17 @@ def edit_box(mesh):
     return (lo - pad).tolist(), (hi + np.array([0.35 * h, 0.35 * h, 0.4 * h])).tolist()
 
 
-def build(size, azimuths, held_out, samples, mesh_path=None):
+def build(size, azimuths, held_out, samples, mesh_path=None, mesh_up="z"):
+    """mesh_up: the given mesh's limb axis after Blender's import (blender_mesh.py --up)."""
     params = {"size": size, "azimuths": azimuths, "held_out": held_out, "samples": samples,
               "mesh": os.path.abspath(mesh_path) if mesh_path else None, "blender": cache.blender_version()}
+    if mesh_path:
+        params["up"] = mesh_up
     files = ["blender_mesh.py", "blender_render.py", "texture.py", "views.py"] + ([mesh_path] if mesh_path else [])
     path = cache.folder(cache.key("scene", params, files))
     mesh_npz = os.path.join(path, "mesh.npz")
     if not cache.done(path):
-        mesh = make_mesh(mesh_npz, mesh_path)
+        mesh = make_mesh(mesh_npz, mesh_path, mesh_up)
     mesh = dict(np.load(mesh_npz))
     tex_path = str(mesh["texture"]) or os.path.join(path, "texture.png")
     box = edit_box(mesh)
