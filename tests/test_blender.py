@@ -426,7 +426,8 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["export_invoke"] == ["RUNNING_MODAL"]
     assert "io_ply.py" not in window_results.last.stderr, window_results.last.stderr[-3000:]
     assert results["export_sidebar"] is not None  # Blender drops the sidebar when draw() fails
-    for shot, rows in (("export_ply", 6), ("export_spz", 5)):  # PLY: Layout and ASCII; SPZ: SPZ Version
+    # PLY: Layout and ASCII; SPZ: SPZ Version; glTF: the common options only
+    for shot, rows in (("export_ply", 6), ("export_spz", 5), ("export_gltf", 4)):
         x, y, w, h = results["export_sidebar"]["region"]
         top = results["export_sidebar"]["window_height"] - (y + h)
         sidebar = read_png(results[shot])[top:top + h, x:x + w, :3]
@@ -436,7 +437,8 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["export_ply_layout"] == "SOURCE"  # the PLY layout's default, under its new name
     # File > Import: a SOG folder's meta.json and a set's lod-meta.json are listed (the filter once hid
     # them), other files are not; meta.json picked in the browser imports an object named after the folder
-    assert results["import_listed"] == {"browse/notes.txt": False, "browse/robot": True, "robot/meta.json": True,
+    assert results["import_listed"] == {"browse/notes.txt": False, "browse/robot": True, "browse/scene.glb": True,
+                                        "browse/text.gltf": True, "browse/text.bin": False, "robot/meta.json": True,
                                         "robot/means_l.webp": False, "set/lod-meta.json": True}
     assert results["imported_name"] == "robot" and results["imported_count"] == 2000
 

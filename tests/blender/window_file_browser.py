@@ -3,10 +3,10 @@ Import > Gaussian Splat, as an artist meets them:
 
 - the export browser's sidebar draws the operator's options (it was blank: a property named
   ``layout`` hid ``Operator.layout`` and draw() failed on every redraw), for PLY and for SPZ
-  (whose SPZ Version appears), screenshot each;
+  (whose SPZ Version appears) and for glTF, screenshot each;
 - the import browser lists a SOG folder's meta.json and a set's lod-meta.json (its filter once
-  hid them: Blender matches the patterns against whole paths) beside .ply files, and not other
-  files; meta.json picked in the browser imports the folder as an object named after it.
+  hid them: Blender matches the patterns against whole paths) beside .ply files, and .glb / .gltf
+  files, and not other files; meta.json picked in the browser imports the folder as an object named after it.
 
 Each step takes the session's results dict and its output folder (see make_steps).
 """
@@ -101,6 +101,13 @@ def make_steps(results, out):
         window, area = file_browser()
         results["export_spz"] = screenshot_of(window, area, os.path.join(out, "export_options_spz.png"))
         results["export_spz_path"] = area.spaces.active.params.filename
+        area.spaces.active.active_operator.file_format = "gltf"
+        area.tag_redraw()
+
+    def export_options_gltf_screenshot():
+        window, area = file_browser()
+        results["export_gltf"] = screenshot_of(window, area, os.path.join(out, "export_options_gltf.png"))
+        results["export_gltf_path"] = area.spaces.active.params.filename
         with bpy.context.temp_override(window=window, area=area):
             bpy.ops.file.cancel()
 
@@ -116,6 +123,8 @@ def make_steps(results, out):
         arap_gs.save_splats(scene, os.path.join(browse_root, "robot", "meta.json"))
         for folder in ("", "robot", "set"):
             arap_gs.save_splats(scene, os.path.join(browse_root, folder, ANCHOR))
+        arap_gs.save_splats(scene, os.path.join(browse_root, "scene.glb"))
+        arap_gs.save_splats(scene, os.path.join(browse_root, "text.gltf"))  # and text.bin beside it
         with open(os.path.join(browse_root, "set", "lod-meta.json"), "w") as f:
             f.write("{}")  # listed, not read
         with open(os.path.join(browse_root, "notes.txt"), "w") as f:
@@ -174,8 +183,8 @@ def make_steps(results, out):
 
     # Delays only let the window redraw between steps; each step waits for what it needs itself.
     return [(0.2, open_export_browser), (0.2, export_options_ply), (0.3, export_options_ply_screenshot),
-            (0.3, export_options_spz_screenshot), (0.2, make_folders), (0.2, open_import_browser),
-            (0.2, list_top_folder), (0.2, listed_in("browse", ["notes.txt", "robot"])),
+            (0.3, export_options_spz_screenshot), (0.3, export_options_gltf_screenshot), (0.2, make_folders), (0.2, open_import_browser),
+            (0.2, list_top_folder), (0.2, listed_in("browse", ["notes.txt", "robot", "scene.glb", "text.gltf", "text.bin"])),
             (0.2, list_sog_folder), (0.2, listed_in("robot", ["meta.json", "means_l.webp"])),
             (0.2, list_set_folder), (0.2, listed_in("set", ["lod-meta.json"])),
             (0.2, import_sog_folder), (0.2, pick_meta_json), (0.2, imported)]
