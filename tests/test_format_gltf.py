@@ -474,3 +474,15 @@ def test_spz_compressed_write_reads_back_within_spz_bounds(tmp_path, suffix):
     t = read_ply_raw(theirs)
     assert np.allclose(t.means, alone.means, atol=1e-6) and np.allclose(t.f_rest, alone.f_rest, atol=1e-6)
     assert np.all(rotation_angle_between(t.rotations, alone.rotations) <= 1e-5)
+
+
+def test_cli_deform_reads_and_writes_gltf(tmp_path):
+    from test_cli import run_cli, write_inputs
+
+    write_inputs(tmp_path)
+    save_splats(load_splats(tmp_path / "bar.ply"), tmp_path / "bar.glb")
+    run_cli("deform", tmp_path / "bar.ply", "--recipe", tmp_path / "edit.json", "-o", tmp_path / "out.ply", "-q")
+    run_cli("deform", tmp_path / "bar.glb", "--recipe", tmp_path / "edit.json", "-o", tmp_path / "out.glb", "-q")
+    from_ply, from_glb = load_splats(tmp_path / "out.ply"), load_splats(tmp_path / "out.glb")
+    assert np.allclose(from_glb.means, from_ply.means, atol=1e-5)  # same recipe, same frame: the same edit
+    assert np.abs(np.asarray(from_glb.means) - load_splats(tmp_path / "bar.glb").means).max() > 0.1  # it moved
