@@ -168,6 +168,18 @@ def test_node_transforms_move_means_covariances_and_sh(tmp_path):
     assert np.allclose(sigmoid(scene.opacity), splats["opacity"], rtol=1e-6)
 
 
+def test_non_uniform_node_scale_maps_covariances(tmp_path):
+    splats = _gltf_splats(50, 1, seed=10)
+    b = Builder()
+    b.node(mesh=b.splat_mesh(**splats), scale=[1, 2, 0.5], rotation=[0, 0, math.sin(0.3), math.cos(0.3)])
+    scene = load_splats(b.glb(tmp_path / "stretched.glb"))
+    world = np.eye(4)
+    world[:3, :3] = _rotation_about([0, 0, 1], 0.6) @ np.diag([1, 2, 0.5])
+    means, cov = _expected_scene(splats, world)
+    assert np.allclose(scene.means, means, atol=1e-5)
+    assert np.allclose(covariances(scene), cov, rtol=1e-4, atol=1e-9)
+
+
 def test_several_primitives_join_into_one_scene(tmp_path):
     a, c = _gltf_splats(10, 0, seed=5), _gltf_splats(7, 1, seed=6)
     b = Builder()
