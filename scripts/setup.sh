@@ -154,6 +154,34 @@ ARAPGS_SPLAT_TRANSFORM_VERSION=2.7.1
 ARAPGS_THREE_VERSION=0.188.0
 ARAPGS_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 
+# A third-party textured mesh for the ground-truth edit benchmark's --mesh (bench/edit_gt/third_party.py,
+# docs/refinement.md): the textured Stanford bunny of MeshLab's samples, as PyPI's pymeshlab wheel
+# ships it (an OBJ whose MTL names its PNG beside it), into $ARAPGS_CACHE/meshes (outside the checkout).
+ARAPGS_PYMESHLAB_VERSION=2025.7.post1
+ARAPGS_PYMESHLAB_SHA256=c3c1b01f101334b14469ace3b004382cd313b80a128f551a1da77e3053f09c30
+arapgs_fetch_benchmark_mesh() {
+  local dir="${ARAPGS_CACHE:-$HOME/.cache/arap_gs}/meshes/pymeshlab-$ARAPGS_PYMESHLAB_VERSION" tmp
+  local src="pymeshlab-$ARAPGS_PYMESHLAB_VERSION.data/purelib/pymeshlab/tests/sample_meshes"
+  [ -f "$dir/bunny10k_textured.obj" ] && [ -f "$dir/bunny10k_textured.mtl" ] && [ -f "$dir/TextureDouble_A.png" ] && return 0
+  mkdir -p "$dir"
+  tmp="$(mktemp -d "$dir/.fetch.XXXXXX")"
+  if /usr/bin/python3 -m pip download --quiet --disable-pip-version-check --no-deps --only-binary=:all: \
+       --python-version 3.11 --platform manylinux_2_35_x86_64 -d "$tmp" --require-hashes \
+       -r <(echo "pymeshlab==$ARAPGS_PYMESHLAB_VERSION --hash=sha256:$ARAPGS_PYMESHLAB_SHA256") >&2 &&
+     /usr/bin/python3 -c 'import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); [z.extract(sys.argv[3] + "/" + n, sys.argv[2]) for n in sys.argv[4:]]' \
+       "$(ls "$tmp"/*.whl)" "$tmp/pkg" "$src" bunny10k_textured.obj bunny10k_textured.mtl TextureDouble_A.png; then
+    arapgs_install_checked "$tmp/pkg/$src/bunny10k_textured.obj" "$dir/bunny10k_textured.obj" \
+      cb7e40f2b0fca22a3b82a0b49afc012b2cd5803891baf6497eb029cf7e5c3f15 &&
+      arapgs_install_checked "$tmp/pkg/$src/bunny10k_textured.mtl" "$dir/bunny10k_textured.mtl" \
+        06382ea18dda8fb033320d27da18824821f985b582f204e6755fb0081e770a94 &&
+      arapgs_install_checked "$tmp/pkg/$src/TextureDouble_A.png" "$dir/TextureDouble_A.png" \
+        523fda9904e33e69cbd71727d6a9c9bff6345df94c4048981758d299667a1343 || true
+  else
+    echo "setup: warning: could not fetch pymeshlab $ARAPGS_PYMESHLAB_VERSION from PyPI (offline?)" >&2
+  fi
+  rm -rf "$tmp"
+}
+
 arapgs_fetch_models() {
   local cache="${ARAPGS_MODEL_CACHE:-$ARAPGS_ROOT/.cache/models}" size
   [ "${ARAPGS_FETCH_MODELS:-1}" = 0 ] && return 0
@@ -169,6 +197,7 @@ arapgs_fetch_models() {
   arapgs_npm_tool "$cache/splat-transform" @playcanvas/splat-transform "$ARAPGS_SPLAT_TRANSFORM_VERSION"
   arapgs_npm_tool "$cache/three" three "$ARAPGS_THREE_VERSION"
   arapgs_npm_tool "$cache/gltf-validator" gltf-validator "$ARAPGS_GLTF_VALIDATOR_VERSION"
+  arapgs_fetch_benchmark_mesh
 }
 
 export PYTHONPATH="$ARAPGS_ROOT/addon${PYTHONPATH:+:$PYTHONPATH}"

@@ -151,3 +151,16 @@ def test_the_limb_axis_from_up(tmp_path):
     for up in ("x", "longest"):
         mesh = blender_runs.make_mesh(str(tmp_path / f"{up}.npz"), str(path), up)
         check_limb(mesh, count)
+
+
+def test_the_third_party_bunny_as_pymeshlab_ships_it(tmp_path):
+    import third_party
+
+    path = pathlib.Path(third_party.bunny())
+    assert path.is_file(), f"{path}: missing; scripts/setup.sh fetches it (arapgs_fetch_benchmark_mesh)"
+    mesh = blender_runs.make_mesh(str(tmp_path / "bunny.npz"), str(path))
+    assert len(mesh["vertices"]) == sum(1 for line in path.read_text().splitlines() if line.startswith("v "))
+    assert pathlib.Path(str(mesh["texture"])) == path.with_name("TextureDouble_A.png")
+    # The OBJ is Y-up: after the import the bunny stands on +z, taller than deep.
+    extent = mesh["vertices"].max(0) - mesh["vertices"].min(0)
+    assert extent[2] > extent[1], extent
