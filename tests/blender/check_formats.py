@@ -79,6 +79,12 @@ def test_gltf_with_its_bin_imports_and_exports(fresh, data, tmp_path, addon):
     assert bpy.ops.arap_gs.export_ply(filepath=str(out), file_format="gltf") == {"FINISHED"}
     assert out.is_file() and (tmp_path / "out.bin").is_file() and not (tmp_path / "out.glb").exists()
     np.testing.assert_array_equal(addon.load_splats(out).means, addon.load_splats(path).means)
+    # glTF Compression SPZ (the draft extension): the splats as one SPZ blob, a few times smaller
+    spz = tmp_path / "small.glb"
+    assert bpy.ops.arap_gs.export_ply(filepath=str(spz), gltf_compression="spz") == {"FINISHED"}
+    scene, info = addon.load_splats(spz, return_info=True)
+    assert "compression_spz_2" in info["detail"] and len(scene) == len(addon.load_splats(path))
+    assert spz.stat().st_size < ((tmp_path / "out.bin").stat().st_size + out.stat().st_size) / 3
 
 
 def test_export_sh_degree_option(fresh, data, tmp_path, addon):

@@ -113,7 +113,7 @@ def export_splats(obj, filepath, settings=None, **options):
     (temporary file renamed into place).
 
     ``options`` are :class:`arap_gs.bridge.settings.ExportSettings` fields (apply_transform,
-    layout, ascii, overwrite_source, file_format, sh_degree, spz_version). Refuses to write
+    layout, ascii, overwrite_source, file_format, sh_degree, spz_version, gltf_compression). Refuses to write
     over the object's own source file unless ``overwrite_source``. Returns the path written.
     """
     from ..scene import save_splats
@@ -124,7 +124,8 @@ def export_splats(obj, filepath, settings=None, **options):
     scene = export_scene(obj, settings.apply_transform, keep_layout=settings.layout == "SOURCE")
     save_splats(scene, settings.filepath, format=settings.file_format or None,
                 sh_degree=None if settings.sh_degree < 0 else settings.sh_degree, ascii=settings.ascii,
-                keep_source_layout=settings.layout == "SOURCE", spz_version=settings.spz_version)
+                keep_source_layout=settings.layout == "SOURCE", spz_version=settings.spz_version,
+                gltf_compression=settings.gltf_compression)
     return settings.filepath
 
 

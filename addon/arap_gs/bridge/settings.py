@@ -47,6 +47,7 @@ class ExportSettings:
     file_format: str = ""           # one of FILE_FORMATS; "" = from the file name
     sh_degree: int = -1             # write at most this SH degree; -1 = the splat's own
     spz_version: int = 4            # SPZ: 3 (gzip) or 4 (zstd streams)
+    gltf_compression: str = "none"  # glTF: "none" (float attributes) or "spz" (the draft SPZ extension)
 
     def __post_init__(self):
         if self.layout not in LAYOUTS:
@@ -57,3 +58,5 @@ class ExportSettings:
             raise ValueError(f"sh_degree: expected -1 (keep) or 0 to 3, got {self.sh_degree!r}")
         if self.spz_version not in (3, 4):
             raise ValueError(f"spz_version: expected 3 or 4, got {self.spz_version!r}")
+        if self.gltf_compression not in ("none", "spz"):
+            raise ValueError(f"gltf_compression: expected 'none' or 'spz', got {self.gltf_compression!r}")

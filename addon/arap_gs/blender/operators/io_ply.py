@@ -110,6 +110,11 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
     spz_version: EnumProperty(name="SPZ Version", description="Version of the SPZ file",
                               items=[("4", "4", "zstd streams (current; splat-transform's default)"),
                                      ("3", "3", "one gzip stream (older readers, Blender 5.3)")], default="4")
+    gltf_compression: EnumProperty(
+        name="glTF Compression", description="How the glTF file stores the splats",
+        items=[("none", "None", "Float attributes: exact (three.js, PlayCanvas)"),
+               ("spz", "SPZ", "One SPZ blob (draft KHR_gaussian_splatting_compression_spz_2, CesiumJS): about "
+                "10x smaller, quantised")], default="none")
     apply_transform: BoolProperty(
         name="Apply Transform",
         description="Bake the object's placement since import (location, rotation, uniform scale) into "
@@ -159,6 +164,8 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
             layout.prop(self, "ascii")
         elif chosen == "spz":
             layout.prop(self, "spz_version")
+        elif chosen == "gltf":
+            layout.prop(self, "gltf_compression")
         layout.prop(self, "overwrite_source")
         layout.prop(self, "frame_range")
         if self.frame_range:
@@ -172,7 +179,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
                                       ascii=self.ascii, overwrite_source=self.overwrite_source,
                                       file_format=format_of_name(filepath),
                                       sh_degree=-1 if self.sh_degree == "KEEP" else int(self.sh_degree),
-                                      spz_version=int(self.spz_version))
+                                      spz_version=int(self.spz_version), gltf_compression=self.gltf_compression)
             if self.frame_range:
                 written = api.export_sequence(active_splat(context), settings.filepath, settings=settings)
             else:
