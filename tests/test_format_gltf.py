@@ -498,3 +498,16 @@ def test_cli_deform_reads_and_writes_gltf(tmp_path):
     from_ply, from_glb = load_splats(tmp_path / "out.ply"), load_splats(tmp_path / "out.glb")
     assert np.allclose(from_glb.means, from_ply.means, atol=1e-5)  # same recipe, same frame: the same edit
     assert np.abs(np.asarray(from_glb.means) - load_splats(tmp_path / "bar.glb").means).max() > 0.1  # it moved
+
+
+def test_a_mesh_placed_by_many_nodes_is_refused_by_the_memory_rule(tmp_path):
+    """Each placement is read as its own Gaussians: 200,000 nodes placing one 1,000-splat mesh declare
+    200M Gaussians in a few MB, refused before anything that size is allocated."""
+    from test_hostile_files import assert_bounded_refusal
+
+    b = Builder()
+    b.splat_mesh(**_gltf_splats(1000, 0, seed=11))
+    b.doc["nodes"] = [{"mesh": 0} for _ in range(200_000)]
+    b.doc["scenes"] = [{"nodes": list(range(200_000))}]
+    path = b.glb(tmp_path / "placed.glb")
+    assert_bounded_refusal(lambda: load_splats(path), path, contains="declares 200000000 Gaussians")

@@ -204,7 +204,7 @@ def test_max_gaussians_overrides_the_rule(tmp_path):
 
 def test_max_gaussians_limits_every_format(tmp_path):
     scene = samples.head_on_neck(300, sh_degree=1)
-    for name in ["s.ply", "s.compressed.ply", "s.splat", "s.spz", "s.sog"]:
+    for name in ["s.ply", "s.compressed.ply", "s.splat", "s.spz", "s.sog", "s.glb", "s.gltf"]:
         arap_gs.save_splats(scene, tmp_path / name)
         assert arap_gs.load_splats(tmp_path / name, max_gaussians=300).count == 300
         text = message_of(lambda: arap_gs.load_splats(tmp_path / name, max_gaussians=299))
