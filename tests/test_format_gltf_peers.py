@@ -7,6 +7,7 @@ covariances (its rotation and scale combined), colour and opacity bytes.
 """
 
 import json
+import math
 import shutil
 import subprocess
 
@@ -111,3 +112,20 @@ def test_validator_says_the_same_of_splat_transforms_glb(tmp_path):
     splat_transform.convert(data_file(SOURCES[0]), path)
     known, other = _errors(_validate(path))
     assert other == [] and known == 19
+
+
+def test_three_js_places_a_node_where_ours_does(tmp_path):
+    """A node's translation, rotation and scale: three.js keeps the centres local and puts the node's
+    matrix on the object; its world centres are our means (in glTF's axes)."""
+    from test_format_gltf import _gltf_splats
+
+    b = gf.Builder()
+    b.node(mesh=b.splat_mesh(**_gltf_splats(40, 1, seed=12)), translation=[1, -2, 3],
+           rotation=[0.2, 0.3, 0.1, math.sqrt(1 - 0.14)], scale=[1.5, 1.5, 1.5])
+    path = b.glb(tmp_path / "node.glb")
+    splat = _three(path)["splats"][0]
+    m = np.asarray(splat["matrixWorld"], np.float64).reshape(4, 4).T  # three.js stores column-major
+    local = np.asarray(splat["centers"], np.float64).reshape(-1, 3)
+    world = local @ m[:3, :3].T + m[:3, 3]
+    ours = load_splats(path)
+    assert np.allclose(world, np.asarray(ours.means, np.float64) * FLIP, atol=1e-5)
