@@ -289,6 +289,16 @@ std::string uri_of(const std::string& name) {
   return out;
 }
 
+// A .gltf and its .bin: the JSON is written under its temporary name before either is renamed
+// into place, so a failure while writing (a full disk) leaves the old pair whole; the .bin goes
+// in first, so a .gltf never names a .bin that is not complete.
+void commit_pair(AtomicFile& bin, const std::string& gltf_path, const std::string& text) {
+  AtomicFile json_file(gltf_path);
+  json_file.write(text.data(), text.size());
+  bin.commit();
+  json_file.commit();
+}
+
 }  // namespace
 
 void write_gltf(const GaussianScene& scene, const std::string& path, const GltfWriteOptions& options) {
@@ -304,11 +314,8 @@ void write_gltf(const GaussianScene& scene, const std::string& path, const GltfW
     const std::string bin_path = bin_name(path);
     AtomicFile bin(bin_path);
     bin.write(blob.data(), blob.size());
-    bin.commit();
     const std::string text = spz_document(scene, uri_of(basename_of(bin_path)), blob.size());
-    AtomicFile json_file(path);
-    json_file.write(text.data(), text.size());
-    json_file.commit();
+    commit_pair(bin, path, text);
     return;
   }
   const std::vector<Segment> segments = segments_for(scene, options.short_rotation);
@@ -325,7 +332,7 @@ void write_gltf(const GaussianScene& scene, const std::string& path, const GltfW
     glb.commit();
     return;
   }
-  // .gltf: the buffer first (a .gltf never names a .bin that is not complete), then the JSON.
+  // .gltf: the buffer, then the JSON, each under a temporary name until both are written.
   const std::string bin_path = bin_name(path);
   AtomicFile bin(bin_path);
   const char zeros[4] = {0, 0, 0, 0};
@@ -334,11 +341,7 @@ void write_gltf(const GaussianScene& scene, const std::string& path, const GltfW
     bin.write(buffer.data(), buffer.size());
     bin.write(zeros, padded4(buffer.size()) - buffer.size());
   }
-  bin.commit();
-  const std::string text = document(scene, segments, uri_of(basename_of(bin_path)), bin_bytes);
-  AtomicFile json_file(path);
-  json_file.write(text.data(), text.size());
-  json_file.commit();
+  commit_pair(bin, path, document(scene, segments, uri_of(basename_of(bin_path)), bin_bytes));
 }
 
 }  // namespace arapgs
