@@ -196,6 +196,14 @@ def test_several_primitives_join_into_one_scene(tmp_path):
     assert np.allclose(scene.means[17:], (a["means"] + [0, 0, -4]) * FLIP, atol=1e-6)
 
 
+def test_a_linear_colour_space_is_named_in_the_detail(tmp_path):
+    b = Builder()
+    b.node(mesh=b.splat_mesh(**_gltf_splats(5, 0, seed=13)))
+    b.doc["meshes"][0]["primitives"][0]["extensions"][EXT]["colorSpace"] = "lin_rec709_display"
+    _, info = load_splats(b.glb(tmp_path / "linear.glb"), return_info=True)
+    assert "colorSpace lin_rec709_display (the coefficients are kept as stored" in info["detail"]
+
+
 def test_data_uri_and_quantised_attributes(tmp_path):
     splats = _gltf_splats(20, 0, seed=7)
     b = Builder()

@@ -172,6 +172,9 @@ GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudg
   const bool compressed = std::any_of(placed.begin(), placed.end(), [](const Placed& p) { return bool(p.decoded); });
   info.detail = std::string(glb ? "glb" : "gltf") + ", " + std::to_string(placed.size()) + " splat primitive" +
                 (placed.size() == 1 ? "" : "s") + ", colorSpace " + *color_spaces.begin() +
+                (*color_spaces.begin() == "srgb_rec709_display"
+                     ? ""
+                     : " (the coefficients are kept as stored; the engine's renderer shows them as sRGB)") +
                 (compressed ? std::string(", ") + kSpzExtension : "");
   return scene;
 }
