@@ -3,7 +3,8 @@ both, and stage 1 (the ARAP edit) and stage 2 (appearance refinement with each p
 against Blender's renders of the deformed mesh from held-out views.
 
     /usr/bin/python3 bench/edit_gt/run.py [--quick] [--mesh PATH [--mesh-up AXIS]] [--priors none,esrgan,...]
-                                          [--edits bend,stretch,twist] [--iterations 800] [--out FILE]
+                                          [--edits bend,stretch,twist] [--interpolation rigid]
+                                          [--iterations 800] [--out FILE]
 
 Steps (docs/refinement.md, "Ground-truth edit benchmark"):
   scene     blender_mesh.py builds the figure (or reads --mesh), texture.py its texture;
@@ -93,8 +94,8 @@ def object_psnr(scene_splat, cameras, images):
     return float(10 * np.log10(n / sq))
 
 
-def run_edit(name, cfg, scene, fit, fit_rec, priors, dai_cams, image_dir, threads):
-    rec = edit_module.recipe(name, scene["mesh"], cfg["nodes"])
+def run_edit(name, cfg, scene, fit, fit_rec, priors, dai_cams, image_dir, threads, interpolation):
+    rec = dict(edit_module.recipe(name, scene["mesh"], cfg["nodes"]), interpolation=interpolation)
     t0 = time.perf_counter()
     deformed, vertices, moved, deform_report = edit_module.apply_edit(fit, scene["mesh"], rec)
     deform_s = time.perf_counter() - t0
@@ -152,7 +153,9 @@ def main():
                                                    "-z, -y, -x, or longest (its bounding box's longest side)")
     ap.add_argument("--priors", help="comma-separated stage-2 settings SPEC[@full|half|reduced][*BLEND] "
                                      f"(default: {','.join(DEFAULT_PRIORS)}, those that load)")
-    ap.add_argument("--edits", default=",".join(edit_module.EDITS))
+    ap.add_argument("--edits", default=",".join(edit_module.EDITS), help=f"any of {','.join(edit_module.EXTENDED)}")
+    ap.add_argument("--interpolation", default="rigid",
+                    help="stage 1's interpolation mode (default rigid: the tables of docs/refinement.md)")
     ap.add_argument("--iterations", type=int, help="refinement iterations (default 800; quick 20)")
     ap.add_argument("--fit-iterations", type=int)
     ap.add_argument("--gaussians", type=int)
@@ -199,9 +202,11 @@ def main():
     dai_cams = dai_views(scene["box"], cfg["size"], cfg["dai_views"])
     results = {}
     for name in args.edits.split(","):
-        results[name] = run_edit(name, cfg, scene, fit, fit_rec, priors, dai_cams, image_dir, args.threads)
+        results[name] = run_edit(name, cfg, scene, fit, fit_rec, priors, dai_cams, image_dir, args.threads,
+                                 args.interpolation)
     total = time.perf_counter() - start
-    extra = {"config": cfg, "quick": args.quick, "mesh": args.mesh or "built figure (blender_mesh.py)",
+    extra = {"config": cfg, "quick": args.quick, "interpolation": args.interpolation,
+             "mesh": args.mesh or "built figure (blender_mesh.py)",
              "priors": priors, "priors_skipped": skipped, "scene_cache": os.path.basename(scene["path"]),
              "scene_s": scene_s, "fit_s": fit_s, "fit": fit_summary, "mask": {"dilation_px": measure.DILATION},
              "total_s": total, "edits": results}
