@@ -426,8 +426,8 @@ def test_window_session_sidebar_undo_and_f12(tmp_path, addon_zip):
     assert results["export_invoke"] == ["RUNNING_MODAL"]
     assert "io_ply.py" not in window_results.last.stderr, window_results.last.stderr[-3000:]
     assert results["export_sidebar"] is not None  # Blender drops the sidebar when draw() fails
-    # PLY: Layout and ASCII; SPZ: SPZ Version; glTF: the common options only
-    for shot, rows in (("export_ply", 6), ("export_spz", 5), ("export_gltf", 4)):
+    # PLY: Layout and ASCII; SPZ: SPZ Version; glTF: Compression
+    for shot, rows in (("export_ply", 6), ("export_spz", 5), ("export_gltf", 5)):
         x, y, w, h = results["export_sidebar"]["region"]
         top = results["export_sidebar"]["window_height"] - (y + h)
         sidebar = read_png(results[shot])[top:top + h, x:x + w, :3]

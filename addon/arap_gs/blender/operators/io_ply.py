@@ -111,7 +111,7 @@ class ARAPGS_OT_export_ply(bpy.types.Operator, ExportHelper):
                               items=[("4", "4", "zstd streams (current; splat-transform's default)"),
                                      ("3", "3", "one gzip stream (older readers, Blender 5.3)")], default="4")
     gltf_compression: EnumProperty(
-        name="glTF Compression", description="How the glTF file stores the splats",
+        name="Compression", description="How the glTF file stores the splats",
         items=[("none", "None", "Float attributes: exact (three.js, PlayCanvas)"),
                ("spz", "SPZ", "One SPZ blob (draft KHR_gaussian_splatting_compression_spz_2, CesiumJS): about "
                 "10x smaller, quantised")], default="none")
