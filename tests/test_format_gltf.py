@@ -519,3 +519,15 @@ def test_a_mesh_placed_by_many_nodes_is_refused_by_the_memory_rule(tmp_path):
     b.doc["scenes"] = [{"nodes": list(range(200_000))}]
     path = b.glb(tmp_path / "placed.glb")
     assert_bounded_refusal(lambda: load_splats(path), path, contains="declares 200000000 Gaussians")
+
+
+def test_glb_json_padded_with_nul_bytes_reads(tmp_path):
+    b = _base()
+    path = b.glb(tmp_path / "ok.glb")
+    doc, binary = gf.split_glb(path.read_bytes())
+    text = json.dumps(doc).encode()
+    text += b"\0" * (4 + (-len(text) % 4))  # NUL bytes where the spec asks for spaces
+    data = (struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(text) + 8 + len(binary))
+            + struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(binary), 0x004E4942) + binary)
+    (tmp_path / "nul.glb").write_bytes(data)
+    assert np.array_equal(load_splats(tmp_path / "nul.glb").means, load_splats(path).means)

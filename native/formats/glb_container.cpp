@@ -26,6 +26,8 @@ GlbChunks parse_glb(const uint8_t* data, size_t size, const std::string& path) {
     throw InputError(path + ": the first GLB chunk is not JSON");
   out.json = reinterpret_cast<const char*>(chunks.take(json_length, "the JSON chunk"));
   out.json_size = json_length;
+  // The spec pads the chunk with spaces; some writers pad with NUL bytes, which JSON does not allow.
+  while (out.json_size > 0 && out.json[out.json_size - 1] == '\0') --out.json_size;
   if (chunks.remaining() >= 8) {
     const uint32_t bin_length = chunks.read<uint32_t>("the BIN chunk's header");
     const uint32_t type = chunks.read<uint32_t>("the BIN chunk's header");
