@@ -186,15 +186,17 @@ def write_scene(data, scene, record, fields, exact=None):
     n, m = scene.count, sh_coefficients(record)
     stream = _StreamBuffer(n, m)
     planes = [int(name[len("radiance:sh_"):]) for name in names if name.startswith("radiance:sh_")]
+    converted = [name for name in names if name in _BUFFER and name != "position"]
+    buffers = stream.views({_BUFFER[name]: sa.buffer_shapes(n, m)[_BUFFER[name]] for name in converted})
+    if buffers:
+        sa.to_splat_attributes(scene, buffers)  # one pass for them all
     for name in names:
         if name == "position":
             write_positions(data, scene.means)
         elif name == NORMAL:
             write_attribute(data, NORMAL, _TYPES[NORMAL], scene.normals)
-        elif name in _BUFFER:
-            buffer = stream.view(sa.buffer_shapes(n, m)[_BUFFER[name]])
-            sa.to_splat_attributes(scene, {_BUFFER[name]: buffer})
-            write_attribute(data, name, _TYPES[name], buffer)
+        elif name in converted:
+            write_attribute(data, name, _TYPES[name], buffers[_BUFFER[name]])
     for first, group in stream.plane_groups(planes):
         sa.to_splat_attributes(scene, {"sh": group}, sh_first=first)
         for i in range(group.shape[0]):
@@ -202,19 +204,32 @@ def write_scene(data, scene, record, fields, exact=None):
     data.update_tag()
 
 
+# Floats per Gaussian of the built-ins and exact columns but position (rotation 4 + 4, scale 3 + 3,
+# base 4 + opacity 1): converted together in one pass.
+_PER_GAUSSIAN_BUILTINS = 19
+
+
 class _StreamBuffer:
-    """One float32 buffer that every attribute of a conversion passes through in turn (the largest
-    a group of SH planes), allocated once per read or write: fresh pages are slow to touch, and a
-    full set of attribute arrays would be a second copy of the scene."""
+    """One float32 buffer that the attributes of a conversion pass through in turns (the built-ins
+    together, then groups of SH planes), allocated once per read or write: fresh pages are slow to
+    touch, and a full set of attribute arrays would be a second copy of the scene."""
 
     def __init__(self, n, m):
         self.n = n
         self.group = _planes_per_group(m)
-        self.flat = np.empty(max(8, 3 * self.group) * n, dtype=np.float32)
+        self.flat = np.empty(max(_PER_GAUSSIAN_BUILTINS, 3 * self.group) * n, dtype=np.float32)
 
-    def view(self, shape, offset=0):
-        size = int(np.prod(shape))
-        return self.flat[offset:offset + size].reshape(shape)
+    def views(self, shapes):
+        """{name: array of its shape}, side by side in the buffer."""
+        out, offset = {}, 0
+        for name, shape in shapes.items():
+            size = int(np.prod(shape))
+            out[name] = self.flat[offset:offset + size].reshape(shape)
+            offset += size
+        return out
+
+    def view(self, shape):
+        return self.views({"": shape})[""]
 
     def plane_groups(self, planes):
         """(first plane, (g, N, 3) view) for runs of consecutive planes, at most ``group`` each."""
@@ -247,22 +262,20 @@ def _read_into_scene(data, record, rest, scene):
     n, m = count(data), sh_coefficients(record)
     shapes = sa.buffer_shapes(n, m)
     stream = _StreamBuffer(n, m)
-    ignored = {"rotation": 0, "log_scale": 0, "opacity": 0}
     if not read_attribute(_source(data, rest, "position"), "position", scene.means):
         raise ValueError(f"splat object data {data.name!r} has no 'position' attribute")
-    for name, exact_name in (("rotation", EXACT_ROTATION), ("scale", EXACT_LOG_SCALE), (BASE, EXACT_OPACITY)):
-        source = _source(data, rest, name)
-        builtin = stream.view(shapes[_BUFFER[name]])
-        if not read_attribute(source, name, builtin):
-            builtin[:] = _DEFAULTS[name]
-        buffers = {_BUFFER[name]: builtin}
-        # An exact column is read with its built-in's source, or not at all.
-        if source.attributes.get(exact_name) is not None:
-            exact = stream.view(shapes[_BUFFER[exact_name]], offset=builtin.size)
-            read_attribute(source, exact_name, exact)
-            buffers[_BUFFER[exact_name]] = exact
-        for key, value in sa.fill_scene_from_splat_attributes(scene, buffers).items():
-            ignored[key] += value
+    pairs = (("rotation", EXACT_ROTATION), ("scale", EXACT_LOG_SCALE), (BASE, EXACT_OPACITY))
+    sources = {name: _source(data, rest, name) for name, _ in pairs}
+    # An exact column is read with its built-in's source, or not at all.
+    kept = [exact for name, exact in pairs if sources[name].attributes.get(exact) is not None]
+    wanted = [name for name, _ in pairs] + kept
+    buffers = stream.views({_BUFFER[name]: shapes[_BUFFER[name]] for name in wanted})
+    for name, exact in pairs:
+        if not read_attribute(sources[name], name, buffers[_BUFFER[name]]):
+            buffers[_BUFFER[name]][:] = _DEFAULTS[name]
+        if exact in kept:
+            read_attribute(sources[name], exact, buffers[_BUFFER[exact]])
+    ignored = sa.fill_scene_from_splat_attributes(scene, buffers)  # one pass for them all
     for first, group in stream.plane_groups(range(m)):
         for i in range(group.shape[0]):
             name = sh_name(first + i)
