@@ -57,6 +57,9 @@ def parse():
     p.add_argument("--count", type=int, default=3_000_000)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--python", default="/usr/bin/python3", help="the interpreter that runs the CLI")
+    p.add_argument("--before", default=None,
+                   help="a folder holding an earlier native_splats.py and mesh_splats.py: their reads and writes "
+                        "are timed beside the current ones on the same object")
     p.add_argument("--out", default=None)
     return p.parse_args(argv)
 
@@ -105,8 +108,13 @@ def instrument(timer):
     timer.wrap(native_splats, "write_attribute", "write back")
     timer.wrap(mesh_splats, "write_attribute", "write back")
     timer.wrap(compat, "set_vertex_positions", "write back")
+    from arap_gs.native import core
+
     timer.wrap(splat_attributes, "scene_from_splat_attributes", "convert")
+    timer.wrap(splat_attributes, "fill_scene_from_splat_attributes", "convert")
     timer.wrap(splat_attributes, "to_splat_attributes", "convert")
+    timer.wrap(core(), "rows_to_scene_columns", "convert")
+    timer.wrap(core(), "scene_columns_to_rows", "convert")
     timer.wrap(columns, "scene_from_columns", "convert")
     timer.wrap(columns, "scene_columns", "convert")
     timer.wrap(display, "display_attributes", "display attributes")
@@ -174,6 +182,71 @@ def api_floor(n, scene_floats_per_gaussian):
     return result
 
 
+def status_mib(field):
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith(field + ":"):
+                return int(line.split()[1]) / 1024
+    raise RuntimeError(f"/proc/self/status has no {field}")
+
+
+def transient(function):
+    """(seconds, result, MiB the process's peak rose above its size before the call)."""
+    with open("/proc/self/clear_refs", "w") as f:
+        f.write("5")  # the peak (VmHWM) := the current size
+    before = status_mib("VmRSS")
+    t0 = time.perf_counter()
+    result = function()
+    return time.perf_counter() - t0, result, status_mib("VmHWM") - before
+
+
+def load_storage(folder, name):
+    """An earlier version of an adapter storage module (adapter.<name>), loaded beside the current one."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(f"arap_gs.blender.adapter._before_{name}",
+                                                  os.path.join(folder, f"{name}.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def same_scene(a, b):
+    return all(np.array_equal(np.asarray(getattr(a, f)), np.asarray(getattr(b, f)))
+               for f in ("means", "f_dc", "f_rest", "opacity", "log_scales", "rotations"))
+
+
+def before_after(obj, folder, repeats):
+    """What Deform reads and writes (the rest scene; every deformed field) and the rest copy, through the
+    earlier and the current storage module on the same object, alternately: seconds and transient MiB."""
+    from arap_gs.blender.adapter import splat_object as so
+
+    store = so.storage(obj)
+    versions = {"before": load_storage(folder, store.__name__.rsplit(".", 1)[1]), "after": store}
+    record, data, rest = so.record(obj), obj.data, so.rest_of(obj)
+    rows = {name: collections.defaultdict(list) for name in versions}
+    scenes = {}
+    for _ in range(repeats):
+        for name, module in versions.items():
+            seconds, (scene, _), mib = transient(lambda: module.read_scene(data, record, rest))
+            rows[name]["read_s"].append(seconds)
+            rows[name]["read_transient_mib"].append(mib)
+            seconds, _, mib = transient(lambda: module.write_scene(data, scene, record, so.REST))
+            rows[name]["write_s"].append(seconds)
+            rows[name]["write_transient_mib"].append(mib)
+            seconds, copy, mib = transient(lambda: module.new_rest(data, record, so.REST, "ab_rest"))
+            store.remove_data(copy)
+            rows[name]["rest_copy_s"].append(seconds)
+            rows[name]["rest_copy_transient_mib"].append(mib)
+            scenes[name] = scene
+            del scene
+    assert same_scene(scenes["before"], scenes["after"]), "the two versions read different scenes"
+    out = {name: {k: round(statistics.median(v), 3) for k, v in r.items()} for name, r in rows.items()}
+    out["before_over_after"] = {k: round(out["before"][k] / out["after"][k], 2) for k in out["after"]
+                                if k.endswith("_s") and out["after"][k] > 0}
+    return out
+
+
 def main():
     args = parse()
     if os.environ.get("ARAPGS_ADDON_PATH"):  # a source tree's addon/ folder (bench/blender_deform_lanes.py)
@@ -223,14 +296,17 @@ def main():
         env = dict(os.environ, PYTHONPATH=os.environ.get("ARAPGS_ADDON_PATH", ""))
         for _ in range(args.repeats):
             t0 = time.perf_counter()
-            subprocess.run([args.python, "-m", "arap_gs", "deform", source, "--recipe", recipe_path,
-                            "-o", os.path.join(work, "cli.ply"), "-q"], check=True, env=env, capture_output=True)
+            proc = subprocess.run([args.python, "-m", "arap_gs", "deform", source, "--recipe", recipe_path,
+                                   "-o", os.path.join(work, "cli.ply"), "-q"], env=env, capture_output=True, text=True)
+            if proc.returncode != 0:
+                sys.exit(f"{PROG}: the CLI failed ({proc.returncode}): {proc.stderr[-2000:]}")
             cli_s.append(time.perf_counter() - t0)
 
         t0 = time.perf_counter()
         api.export_splats(obj, os.path.join(work, "export.ply"))
         export_s = time.perf_counter() - t0
         floor = api_floor(args.count, floats_per_gaussian)
+        compared = before_after(obj, args.before, args.repeats) if args.before else None
     keys = sorted({k for row in clicks for k in row})
     click_median = {k: median_of(clicks, k) for k in keys}
     engine_median = {k: median_of(engine_rows, k) for k in sorted(engine_rows[0])}
@@ -244,7 +320,7 @@ def main():
               "cli_process_s": [round(s, 3) for s in cli_s], "cli_process_median_s": round(statistics.median(cli_s), 3),
               "click_over_engine": round(click_median["click + update"] / engine_median["total"], 2),
               "click_over_cli_process": round(click_median["click + update"] / statistics.median(cli_s), 2),
-              "api_floor": floor}
+              "api_floor": floor, "storage_before_after": compared}
     print(json.dumps(result, indent=2))
     if args.out:
         write_json(args.out, result)
