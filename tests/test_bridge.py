@@ -96,3 +96,26 @@ def test_display_colour_and_alpha():
     np.testing.assert_allclose(srgb[0], 0.5, atol=1e-6)
     np.testing.assert_allclose(srgb[1], [1.0, 0.0, 0.5 + disp.SH_C0], atol=1e-6)
     np.testing.assert_allclose(out[:, 3], [0.5, 1 / (1 + np.exp(-2.0))], atol=1e-6)
+
+
+def test_display_attributes_in_chunks_are_the_whole_arrays_computation(monkeypatch):
+    """display_attributes computes CHUNK rows at a time; every row's values are those of one
+    computation over the whole arrays (same float64 maths, one rounding to float32)."""
+    rng = np.random.default_rng(5)
+    n = 2 * 1000 + 37
+    f_dc, opacity = rng.normal(size=(n, 3)).astype(np.float32), rng.normal(scale=5, size=n).astype(np.float32)
+    log_scales = rng.normal(-4, 2, size=(n, 3)).astype(np.float32)
+    rotations = rng.normal(size=(n, 4)).astype(np.float32)
+    rotations[7] = [0.5, 0.5, -0.5, 0.5]  # gimbal lock: pitch of 90 degrees
+    rotations[8] = 0.0
+    log_scales[9] = 200.0  # overflows to inf
+    monkeypatch.setattr(disp, "CHUNK", 1000)
+    chunked = disp.display_attributes(f_dc, opacity, log_scales, rotations)
+    log64 = log_scales.astype(np.float64)
+    with np.errstate(over="ignore"):
+        whole = {disp.COLOR: disp.display_color(f_dc, opacity), disp.SCALE: np.exp(log64).astype(np.float32),
+                 disp.ROTATION: disp.quaternions_to_euler_xyz(rotations),
+                 disp.RADIUS: np.exp(log64.mean(axis=1)).astype(np.float32)}
+    for name in disp.DISPLAY_ATTRIBUTES:
+        assert chunked[name].dtype == np.float32
+        np.testing.assert_array_equal(chunked[name], whole[name], err_msg=name)

@@ -117,15 +117,24 @@ def quaternions_to_euler_xyz(rotations):
     return out
 
 
+# Gaussians computed at a time: the float64 temporaries of a chunk stay a few MiB (all of a 3M
+# scene's at once were ~0.6 GiB) and every value is computed row by row, so the result is the same
+# whatever the chunk.
+CHUNK = 1 << 16
+
+
 def display_attributes(f_dc, opacity, log_scales, rotations):
-    """``{attribute name: array}`` for :data:`DISPLAY_ATTRIBUTES` (shapes above)."""
-    log_scales = np.asarray(log_scales, dtype=np.float64)
-    with np.errstate(over="ignore"):  # huge log-scales exist in real files: inf is the honest value
-        scale = np.exp(log_scales).astype(np.float32)
-        radius = np.exp(log_scales.mean(axis=1)).astype(np.float32)
-    return {
-        COLOR: display_color(f_dc, opacity),
-        SCALE: scale,
-        ROTATION: quaternions_to_euler_xyz(rotations),
-        RADIUS: radius,
-    }
+    """``{attribute name: array}`` for :data:`DISPLAY_ATTRIBUTES` (shapes above), computed
+    :data:`CHUNK` Gaussians at a time into the float32 arrays returned."""
+    n = len(opacity)
+    out = {COLOR: np.empty((n, 4), np.float32), SCALE: np.empty((n, 3), np.float32),
+           ROTATION: np.empty((n, 3), np.float32), RADIUS: np.empty(n, np.float32)}
+    for a in range(0, n, CHUNK):
+        b = min(n, a + CHUNK)
+        log_chunk = np.asarray(log_scales[a:b], dtype=np.float64)
+        with np.errstate(over="ignore"):  # huge log-scales exist in real files: inf is the honest value
+            out[SCALE][a:b] = np.exp(log_chunk).astype(np.float32)
+            out[RADIUS][a:b] = np.exp(log_chunk.mean(axis=1)).astype(np.float32)
+        out[COLOR][a:b] = display_color(f_dc[a:b], opacity[a:b])
+        out[ROTATION][a:b] = quaternions_to_euler_xyz(rotations[a:b])
+    return out
