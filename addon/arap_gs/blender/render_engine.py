@@ -11,10 +11,16 @@ scene-linear, so with the Standard view transform the saved image equals the
 3DGS render.
 """
 
+import time
+
 import bpy
 
 from .. import native
 from .adapter import render_view
+
+# Seconds per step of the last F12 (camera, gather, rasterize, pixels, write): what
+# bench/blender_render.py reports, and where a slow render's time went.
+LAST_RENDER_STEPS = {}
 
 
 class ARAPGS_RenderEngine(bpy.types.RenderEngine):
@@ -24,14 +30,19 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
     bl_use_postprocess = True
 
     def render(self, depsgraph):
+        steps = {}
         try:
-            pixels, width, height = render_depsgraph(depsgraph, self.update_stats)
+            pixels, width, height = render_depsgraph(depsgraph, self.update_stats, steps)
         except (ValueError, RuntimeError, ImportError) as exc:
             self.report({"ERROR"}, native.native_error() if not native.native_available() else str(exc))
             return
+        t0 = time.perf_counter()
         result = self.begin_result(0, 0, width, height)
-        result.layers[0].passes["Combined"].rect = pixels
+        write_pass(result.layers[0].passes["Combined"], pixels)
         self.end_result(result)
+        steps["write"] = time.perf_counter() - t0
+        LAST_RENDER_STEPS.clear()
+        LAST_RENDER_STEPS.update(steps)
 
     # --- viewport (Rendered shading) ---
 
@@ -55,23 +66,56 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
         draw_splats(self, context, depsgraph, getattr(self, "_splats", None), getattr(self, "_error", None))
 
 
-def render_depsgraph(depsgraph, status=None):
-    """(pixels (H*W, 4), width, height) of the depsgraph's scene seen by its camera."""
+def write_pass(render_pass, pixels):
+    """Writes (H*W, 4) float32 pixels into a render pass.
+
+    ``foreach_set`` copies the buffer in one call (milliseconds at 1920 x 1080); assigning
+    ``rect`` converts every value through Python's sequence protocol (about a second there).
+    """
+    rect = render_pass.rect
+    if not hasattr(rect, "foreach_set"):
+        render_pass.rect = pixels
+        return
+    try:
+        rect.foreach_set(pixels.reshape(-1))  # 4.2 on: the flat buffer
+    except TypeError:  # 3.4 counts the outer dimension only: (H*W, 4)
+        rect.foreach_set(pixels)
+
+
+def render_depsgraph(depsgraph, status=None, steps=None):
+    """(pixels (H*W, 4), width, height) of the depsgraph's scene seen by its camera.
+
+    ``steps`` (a dict), when given, receives the seconds each step took.
+    """
     from .. import render as rasterize
     from ..bridge import camera as bc
     from ..bridge import display as disp
 
+    steps = {} if steps is None else steps
+    clock = time.perf_counter()
+
+    def lap(name):
+        nonlocal clock
+        now = time.perf_counter()
+        steps[name] = now - clock
+        clock = now
+
     scene = depsgraph.scene
     camera = bc.opencv_camera(render_view.blender_camera(scene, scene.camera), name=scene.camera.name)
+    transparent = scene.render.film_transparent
+    background = [0.0, 0.0, 0.0] if transparent else disp.linear_to_srgb(render_view.world_background(scene))
+    lap("camera")
     if status:
         status("", "Gathering splats")
     splats = render_view.scene_for_render(depsgraph)
-    transparent = scene.render.film_transparent
-    background = [0.0, 0.0, 0.0] if transparent else disp.linear_to_srgb(render_view.world_background(scene))
+    lap("gather")
     if status:
         status("", f"Rasterizing {splats.count:,} Gaussians")
     image = rasterize(splats, camera, background=[float(c) for c in background])
-    return render_view.to_render_pixels(image["rgb"], image["alpha"], transparent), camera.width, camera.height
+    lap("rasterize")
+    pixels = render_view.to_render_pixels(image["rgb"], image["alpha"], transparent)
+    lap("pixels")
+    return pixels, camera.width, camera.height
 
 
 def _compatible_panels():

@@ -5,7 +5,7 @@ import numpy as np
 
 from ...bridge import camera as bc
 from ...bridge import compose
-from ...bridge import display as disp
+from ...bridge.render_pixels import to_render_pixels  # noqa: F401 (the render engine's and the viewport's)
 from . import splat_object as so
 
 IDENTITY_TOLERANCE = 1e-6
@@ -74,22 +74,3 @@ def world_background(scene):
                 color = np.array(node.inputs["Color"].default_value[:3], dtype=np.float64)
                 return color * node.inputs["Strength"].default_value
     return np.array(world.color[:3], dtype=np.float64)
-
-
-def to_render_pixels(rgb, alpha, transparent):
-    """Rasterizer output (3DGS colours, sRGB-encoded) -> (H*W, 4) scene-linear RGBA, bottom row first.
-
-    With ``transparent`` the image was rendered over black and keeps its alpha
-    (premultiplied, as Blender expects); otherwise alpha is 1.
-    """
-    h, w = alpha.shape
-    out = np.empty((h, w, 4), dtype=np.float32)
-    if transparent:
-        safe = np.maximum(alpha, 1e-8)[..., None]
-        straight = np.clip(rgb / safe, 0.0, 1.0)
-        out[..., :3] = disp.srgb_to_linear(straight) * alpha[..., None]
-        out[..., 3] = alpha
-    else:
-        out[..., :3] = disp.srgb_to_linear(np.clip(rgb, 0.0, 1.0))
-        out[..., 3] = 1.0
-    return np.ascontiguousarray(out[::-1]).reshape(-1, 4)
