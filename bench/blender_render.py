@@ -12,7 +12,8 @@ world-space scene, rasterize, pixels = conversion to Blender's scene-linear bott
 render result's pass written and handed back). The peer, timed in the same process: ``arap_gs.render``
 of the same Gaussians (already in memory) from the same camera. Reported per size: medians, F12 / engine,
 and the largest difference between F12's pixels (read back from the Render Result) and the engine's.
-``--write-by-assignment`` writes the pass as the add-on did before (``rect = pixels``) for the
+The gather step's floor in Blender's API is measured too: every float attribute of the splat read with
+``foreach_get`` into preallocated buffers. ``--write-by-assignment`` writes the pass as the add-on did before (``rect = pixels``) for the
 before/after breakdown.
 """
 
@@ -75,6 +76,21 @@ def render_result_pixels(width, height):
     return pixels.reshape(height, width, 4)
 
 
+ATTRIBUTE_PROPERTY = {"FLOAT": ("value", 1), "FLOAT_VECTOR": ("vector", 3), "FLOAT_COLOR": ("color", 4),
+                      "QUATERNION": ("value", 4)}
+
+
+def attribute_read_floor(obj):
+    """(seconds, floats): Blender's own API floor of the gather step: every float attribute of the
+    splat's data read with foreach_get into preallocated float32 buffers, nothing else."""
+    attributes = [a for a in obj.data.attributes if a.data_type in ATTRIBUTE_PROPERTY]
+    buffers = [np.empty(len(a.data) * ATTRIBUTE_PROPERTY[a.data_type][1], np.float32) for a in attributes]
+    t0 = time.perf_counter()
+    for a, buffer in zip(attributes, buffers):
+        a.data.foreach_get(ATTRIBUTE_PROPERTY[a.data_type][0], buffer)
+    return time.perf_counter() - t0, sum(b.size for b in buffers)
+
+
 def measure(arap_gs, api, engine_module, n, size, repeats):
     from arap_gs.blender.adapter import render_view
     from arap_gs.bridge import camera as bc
@@ -82,7 +98,7 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     splat = sheet(arap_gs, n)
-    api.new_splat_object(splat, "Sheet")
+    obj = api.new_splat_object(splat, "Sheet")
     scene.render.engine = "ARAPGS_SPLAT"
     scene.render.film_transparent = True  # black background, alpha kept: both sides render over black
     scene.render.image_settings.file_format = "OPEN_EXR"
@@ -105,12 +121,15 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
     expected = render_view.to_render_pixels(image["rgb"], image["alpha"], True).reshape(size[1], size[0], 4)
     got = render_result_pixels(*size)
     diff = float(np.abs(got - expected).max())
+    floors = [attribute_read_floor(obj) for _ in range(repeats)]
     median_steps = {k: statistics.median(s[k] for s in steps) for k in steps[0]}
     f12_s, engine_s = statistics.median(f12), statistics.median(engine)
     return {"gaussians": n, "size": size, "storage": "native" if api_is_native() else "mesh",
             "f12_median_s": f12_s, "f12_all_s": f12, "engine_median_s": engine_s, "engine_all_s": engine,
             "f12_over_engine": f12_s / engine_s, "steps_median_s": median_steps,
             "outside_steps_median_s": f12_s - sum(median_steps.values()),
+            "gather_floor_foreach_get_median_s": statistics.median(f for f, _ in floors),
+            "gather_floor_floats": floors[0][1],
             "max_abs_pixel_difference_f12_vs_engine": diff}
 
 
