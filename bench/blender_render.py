@@ -10,7 +10,9 @@ A synthetic splat (bench/sheet_scene.py, SH degree 3) is seen by a scene camera 
 engine (render_engine.LAST_RENDER_STEPS: camera, gather = reading the splat's attributes into one
 world-space scene, rasterize, pixels = conversion to Blender's scene-linear bottom-up RGBA, write = the
 render result's pass written and handed back). The peer, timed in the same process: ``arap_gs.render``
-of the same Gaussians (already in memory) from the same camera. Reported per size: medians, F12 / engine,
+of the same Gaussians (already in memory) from the same camera. F12 is timed again with Render >
+Performance > Persistent Data (the engine, and its rasterizer workspace, kept between renders).
+Reported per size: medians, F12 / engine,
 and the largest difference between F12's pixels (read back from the Render Result) and the engine's.
 The gather step's floor in Blender's API is measured too: every float attribute of the splat read with
 ``foreach_get`` into preallocated buffers. ``--write-by-assignment`` writes the pass as the add-on did before (``rect = pixels``) for the
@@ -111,6 +113,17 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
         assert bpy.ops.render.render() == {"FINISHED"}
         f12.append(time.perf_counter() - t0)
         steps.append(dict(engine_module.LAST_RENDER_STEPS))
+    # Render > Performance > Persistent Data: Blender keeps the engine between renders (and frames),
+    # and with it the rasterizer's workspace.
+    scene.render.use_persistent_data = True
+    persistent, persistent_steps = [], []
+    for _ in range(repeats + 1):  # the first allocates the workspace that the others reuse
+        t0 = time.perf_counter()
+        assert bpy.ops.render.render() == {"FINISHED"}
+        persistent.append(time.perf_counter() - t0)
+        persistent_steps.append(dict(engine_module.LAST_RENDER_STEPS))
+    persistent, persistent_steps = persistent[1:], persistent_steps[1:]
+    scene.render.use_persistent_data = False
     engine = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -127,6 +140,10 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
     return {"gaussians": n, "size": size, "storage": "native" if api_is_native() else "mesh",
             "f12_median_s": f12_s, "f12_all_s": f12, "engine_median_s": engine_s, "engine_all_s": engine,
             "f12_over_engine": f12_s / engine_s, "steps_median_s": median_steps,
+            "persistent_data_f12_median_s": statistics.median(persistent),
+            "persistent_data_f12_over_engine": statistics.median(persistent) / engine_s,
+            "persistent_data_steps_median_s": {k: statistics.median(s[k] for s in persistent_steps)
+                                               for k in persistent_steps[0]},
             "outside_steps_median_s": f12_s - sum(median_steps.values()),
             "gather_floor_foreach_get_median_s": statistics.median(f for f, _ in floors),
             "gather_floor_floats": floors[0][1],

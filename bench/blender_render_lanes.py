@@ -50,6 +50,9 @@ def main():
             size = next(s for s in result["sizes"] if s["gaussians"] == n)
             row[name] = {"storage": size["storage"], "f12_s": size["f12_median_s"], "engine_s": size["engine_median_s"],
                          "f12_over_engine": size["f12_over_engine"], "steps_s": size["steps_median_s"],
+                         "persistent_data_f12_s": size["persistent_data_f12_median_s"],
+                         "persistent_data_f12_over_engine": size["persistent_data_f12_over_engine"],
+                         "persistent_data_steps_s": size["persistent_data_steps_median_s"],
                          "outside_steps_s": size["outside_steps_median_s"],
                          "gather_floor_foreach_get_s": size["gather_floor_foreach_get_median_s"],
                          "load_average_1min": result["load_average_1min"]}

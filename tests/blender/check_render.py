@@ -131,6 +131,28 @@ def test_f12_renders_the_splat_over_the_world_colour(fresh, data, tmp_path, addo
     np.testing.assert_allclose(png[..., :3], np.clip(direct["rgb"], 0, 1), atol=1.5 / 255)
 
 
+def test_persistent_data_renders_the_splat_as_it_is_now(fresh, data, tmp_path, addon):
+    """Render > Performance > Persistent Data keeps the engine (and its rasterizer) between renders:
+    a second F12 after the splat moved shows it where it is now, as the rasterizer called directly."""
+    from arap_gs.blender.adapter import render_view
+    from arap_gs.bridge import camera as bc
+    from arap_gs.bridge import display as disp
+
+    obj, cam, scene = setup_render(data, tmp_path)
+    scene.render.use_persistent_data = True
+    assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
+    first = read_png(tmp_path / "f12.png")
+    obj.location.x -= 0.5
+    bpy.context.view_layer.update()
+    assert bpy.ops.render.render(write_still=True) == {"FINISHED"}
+    second = read_png(tmp_path / "f12.png")
+    assert np.abs(second - first).max() > 0.2  # the splat moved in the picture
+    camera = bc.opencv_camera(render_view.blender_camera(scene, cam))
+    background = disp.linear_to_srgb(np.array(scene.world.color)).tolist()
+    direct = addon.render(render_view.world_scene(obj), camera, background=background)
+    np.testing.assert_allclose(second[..., :3], np.clip(direct["rgb"], 0, 1), atol=1.5 / 255)
+
+
 def test_transparent_film_keeps_alpha(fresh, data, tmp_path):
     obj, cam, scene = setup_render(data, tmp_path)
     scene.render.film_transparent = True

@@ -31,8 +31,16 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
 
     def render(self, depsgraph):
         steps = {}
+        # Blender keeps this instance from frame to frame only with Render > Performance > Persistent
+        # Data: then the rasterizer's workspace (and its output images) are reused, which saves
+        # allocating and first-touching them per frame (about 0.1 s at 1M Gaussians, 1920 x 1080).
+        # The Gaussians are gathered again every frame.
+        if getattr(self, "_renderer", None) is None:
+            from .. import Renderer
+
+            self._renderer = Renderer()
         try:
-            pixels, width, height = render_depsgraph(depsgraph, self.update_stats, steps)
+            pixels, width, height = render_depsgraph(depsgraph, self.update_stats, steps, self._renderer)
         except (ValueError, RuntimeError, ImportError) as exc:
             self.report({"ERROR"}, native.native_error() if not native.native_available() else str(exc))
             return
@@ -82,12 +90,13 @@ def write_pass(render_pass, pixels):
         rect.foreach_set(pixels)
 
 
-def render_depsgraph(depsgraph, status=None, steps=None):
+def render_depsgraph(depsgraph, status=None, steps=None, renderer=None):
     """(pixels (H*W, 4), width, height) of the depsgraph's scene seen by its camera.
 
-    ``steps`` (a dict), when given, receives the seconds each step took.
+    ``steps`` (a dict), when given, receives the seconds each step took; ``renderer``
+    (arap_gs.Renderer) is the rasterizer to use (its workspace reused), a fresh one by default.
     """
-    from .. import render as rasterize
+    from .. import Renderer
     from ..bridge import camera as bc
     from ..bridge import display as disp
 
@@ -111,7 +120,8 @@ def render_depsgraph(depsgraph, status=None, steps=None):
     lap("gather")
     if status:
         status("", f"Rasterizing {splats.count:,} Gaussians")
-    image = rasterize(splats, camera, background=[float(c) for c in background])
+    renderer = Renderer() if renderer is None else renderer
+    image = renderer.render(splats, camera, background=[float(c) for c in background])
     lap("rasterize")
     pixels = render_view.to_render_pixels(image["rgb"], image["alpha"], transparent)
     lap("pixels")
