@@ -111,7 +111,9 @@ GaussianBinding bind_gaussians(const GaussianScene& scene, std::vector<int64_t> 
   // sorting only inside it took twice as long at 3M). Each Gaussian's nodes and weights do not
   // depend on the order it is queried in.
   const std::vector<int64_t> order = region_morton_order(scene, b.gaussians);
-  const int64_t chunk = std::min<int64_t>(m, 1 << 16);
+  // 2^18 queries a chunk (22 MB of buffers): few enough chunks that the parallel regions' start-up
+  // stays small on a busy machine (2^16 took 1.36x as long at 3M under load 14).
+  const int64_t chunk = std::min<int64_t>(m, 1 << 18);
   Array<float> xyz(static_cast<size_t>(chunk) * 3);
   Array<int32_t> idx(static_cast<size_t>(chunk) * q);
   Array<float> d2(idx.size());
