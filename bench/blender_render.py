@@ -10,10 +10,10 @@ A synthetic splat (bench/sheet_scene.py, SH degree 3) is seen by a scene camera 
 engine (render_engine.LAST_RENDER_STEPS: camera, gather = reading the splat's attributes into one
 world-space scene, rasterize, pixels = conversion to Blender's scene-linear bottom-up RGBA, write = the
 render result's pass written and handed back). The peer, timed in the same process: ``arap_gs.render``
-of the same Gaussians (already in memory) from the same camera. F12 is timed again with Render >
-Performance > Persistent Data (the engine, and its rasterizer workspace, kept between renders).
-Reported per size: medians, F12 / engine,
-and the largest difference between F12's pixels (read back from the Render Result) and the engine's.
+of the same Gaussians (already in memory) from the same camera. F12 is timed again with Persistent Data
+(scene.render.use_persistent_data: the engine, and its rasterizer workspace, kept between renders).
+Reported per size: medians, F12 / engine, and the largest difference between F12's pixels (read back
+from the Render Result) and the engine's.
 The gather step's floor in Blender's API is measured too: every float attribute of the splat read with
 ``foreach_get`` into preallocated buffers. ``--write-by-assignment`` writes the pass as the add-on did before (``rect = pixels``) for the
 before/after breakdown.
@@ -113,7 +113,7 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
         assert bpy.ops.render.render() == {"FINISHED"}
         f12.append(time.perf_counter() - t0)
         steps.append(dict(engine_module.LAST_RENDER_STEPS))
-    # Render > Performance > Persistent Data: Blender keeps the engine between renders (and frames),
+    # Persistent Data (scene.render.use_persistent_data): Blender keeps the engine between renders (and frames),
     # and with it the rasterizer's workspace.
     scene.render.use_persistent_data = True
     persistent, persistent_steps = [], []

@@ -132,7 +132,7 @@ def test_f12_renders_the_splat_over_the_world_colour(fresh, data, tmp_path, addo
 
 
 def test_persistent_data_renders_the_splat_as_it_is_now(fresh, data, tmp_path, addon):
-    """Render > Performance > Persistent Data keeps the engine (and its rasterizer) between renders:
+    """Persistent Data (scene.render.use_persistent_data) keeps the engine (and its rasterizer) between renders:
     a second F12 after the splat moved shows it where it is now, as the rasterizer called directly."""
     from arap_gs.blender.adapter import render_view
     from arap_gs.bridge import camera as bc

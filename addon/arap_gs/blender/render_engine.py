@@ -31,10 +31,11 @@ class ARAPGS_RenderEngine(bpy.types.RenderEngine):
 
     def render(self, depsgraph):
         steps = {}
-        # Blender keeps this instance from frame to frame only with Render > Performance > Persistent
-        # Data: then the rasterizer's workspace (and its output images) are reused, which saves
-        # allocating and first-touching them per frame (about 0.1 s at 1M Gaussians, 1920 x 1080).
-        # The Gaussians are gathered again every frame.
+        # Blender keeps this instance from frame to frame only with Persistent Data
+        # (scene.render.use_persistent_data; Cycles' Performance panel shows it, this engine has
+        # none): then the rasterizer's workspace is reused, which saves allocating and
+        # first-touching it per frame (about 0.1 s at 1M Gaussians, 1920 x 1080). The Gaussians
+        # are gathered again every frame.
         if getattr(self, "_renderer", None) is None:
             from .. import Renderer
 
