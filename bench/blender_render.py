@@ -9,8 +9,8 @@ A synthetic splat (bench/sheet_scene.py, SH degree 3) is seen by a scene camera 
 ``bpy.ops.render.render()`` (what F12 and ``blender -b -f`` run); its per-step seconds come from the
 engine (render_engine.LAST_RENDER_STEPS: camera, gather = reading the splat's attributes into one
 world-space scene, rasterize, pixels = conversion to Blender's scene-linear bottom-up RGBA, write = the
-render result's pass written and handed back). The peer, timed in the same process: ``arap_gs.render``
-of the same Gaussians (already in memory) from the same camera. F12 is timed again with Persistent Data
+render result's pass written and handed back). The peer, timed in the same process, each call right
+after an F12: ``arap_gs.render`` of the same Gaussians (already in memory) from the same camera. F12 is timed again with Persistent Data
 (scene.render.use_persistent_data: the engine, and its rasterizer workspace, kept between renders).
 Reported per size: medians, F12 / engine, and the largest difference between F12's pixels (read back
 from the Render Result) and the engine's.
@@ -107,30 +107,29 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
     scene.render.image_settings.color_depth = "32"  # full float: the comparison below is exact
     cam = make_camera(scene, size)
     camera = bc.opencv_camera(render_view.blender_camera(scene, cam))
-    f12, steps = [], []
-    for _ in range(repeats):
+    def f12_then_engine(times, step_list, engine_times):
+        # F12 and the engine's render alternate, so that both see the same load on a shared machine.
         t0 = time.perf_counter()
         assert bpy.ops.render.render() == {"FINISHED"}
-        f12.append(time.perf_counter() - t0)
-        steps.append(dict(engine_module.LAST_RENDER_STEPS))
-    # Persistent Data (scene.render.use_persistent_data): Blender keeps the engine between renders (and frames),
-    # and with it the rasterizer's workspace.
-    scene.render.use_persistent_data = True
-    persistent, persistent_steps = [], []
-    for _ in range(repeats + 1):  # the first allocates the workspace that the others reuse
-        t0 = time.perf_counter()
-        assert bpy.ops.render.render() == {"FINISHED"}
-        persistent.append(time.perf_counter() - t0)
-        persistent_steps.append(dict(engine_module.LAST_RENDER_STEPS))
-    persistent, persistent_steps = persistent[1:], persistent_steps[1:]
-    scene.render.use_persistent_data = False
-    engine = []
-    for _ in range(repeats):
+        times.append(time.perf_counter() - t0)
+        step_list.append(dict(engine_module.LAST_RENDER_STEPS))
         t0 = time.perf_counter()
         image = arap_gs.render(splat, camera)
-        engine.append(time.perf_counter() - t0)
+        engine_times.append(time.perf_counter() - t0)
+        return image
+
+    f12, steps, engine = [], [], []
+    for _ in range(repeats):
+        image = f12_then_engine(f12, steps, engine)
+    # Persistent Data (scene.render.use_persistent_data): Blender keeps the engine between renders
+    # (and frames), and with it the rasterizer's workspace.
+    scene.render.use_persistent_data = True
+    assert bpy.ops.render.render() == {"FINISHED"}  # allocates the workspace that the others reuse
+    persistent, persistent_steps, persistent_engine = [], [], []
+    for _ in range(repeats):
+        image = f12_then_engine(persistent, persistent_steps, persistent_engine)
+    scene.render.use_persistent_data = False
     # F12's pixels against the engine's (transparent film: linear premultiplied RGBA).
-    from arap_gs.bridge import display as disp
     expected = render_view.to_render_pixels(image["rgb"], image["alpha"], True).reshape(size[1], size[0], 4)
     got = render_result_pixels(*size)
     diff = float(np.abs(got - expected).max())
@@ -141,7 +140,8 @@ def measure(arap_gs, api, engine_module, n, size, repeats):
             "f12_median_s": f12_s, "f12_all_s": f12, "engine_median_s": engine_s, "engine_all_s": engine,
             "f12_over_engine": f12_s / engine_s, "steps_median_s": median_steps,
             "persistent_data_f12_median_s": statistics.median(persistent),
-            "persistent_data_f12_over_engine": statistics.median(persistent) / engine_s,
+            "persistent_data_engine_median_s": statistics.median(persistent_engine),
+            "persistent_data_f12_over_engine": statistics.median(persistent) / statistics.median(persistent_engine),
             "persistent_data_steps_median_s": {k: statistics.median(s[k] for s in persistent_steps)
                                                for k in persistent_steps[0]},
             "outside_steps_median_s": f12_s - sum(median_steps.values()),
