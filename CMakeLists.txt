@@ -15,11 +15,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 # The module ships in a zip to other machines, so the instruction set is a
-# portable baseline rather than -march=native. x86-64-v3 = AVX2 + FMA.
-set(ARAPGS_ARCH "x86-64-v3" CACHE STRING "Value for -march (empty: compiler default)")
+# portable baseline rather than -march=native: x86-64-v2 (SSE4.2, POPCNT), what
+# official Blender itself needs. ARAPGS_AVX2_ENGINE builds the engine a second time
+# for x86-64-v3 (AVX2, FMA, BMI2) as _core_avx2, which arap_gs/engine_choice.py loads
+# instead where the CPU has it (docs/platforms.md).
+set(ARAPGS_ARCH "x86-64-v2" CACHE STRING "Value for -march (empty: compiler default)")
 if(ARAPGS_ARCH)
   add_compile_options(-march=${ARAPGS_ARCH})
 endif()
+option(ARAPGS_AVX2_ENGINE "Also build the engine for x86-64-v3 (AVX2, FMA) as _core_avx2, chosen at import" ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(ARAPGS_WITH_IMAGES "Build image I/O with OpenImageIO" ON)

@@ -21,11 +21,28 @@ endfunction()
 # ARAPGS_BUNDLE_OPENMP copies the compiler's libgomp.so.1 (of the builds sharing the
 # package folder, the copy needing the oldest glibc is kept). glibc is the only system
 # library left (checked by tests/test_portable_core.py; docs/platforms.md).
+# glibc 2.28 floor (bindings/portable/glibc_2_28_pins.cpp): every reference to one of
+# ARAPGS_GLIBC_PINNED, the static C++ runtime's and unwinder's included, goes to its
+# __wrap_ function there, which calls a version every glibc since 2.2.5 has; the
+# pthread functions' old versions live in libpthread.so.0 before glibc 2.34, so it
+# is NEEDED (an empty stub on newer glibc), and so is libdl.so.2, where the bundled
+# libgomp's dlopen is found on old glibc (scripts/glibc_floor.py).
+set(ARAPGS_GLIBC_PINNED exp log pow hypot pthread_create pthread_join pthread_once pthread_mutex_trylock
+    __pthread_key_create stat fstat fstat64 __libc_single_threaded _dl_find_object)
+# Not link-time optimised: LTO drops the .symver pins of its toplevel asm.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bindings/portable/glibc_2_28_pins.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-lto)
 function(arapgs_portable_module target)
-  target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/portable/glibc_c23_strtol.cpp)
+  target_sources(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/portable/glibc_c23_strtol.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bindings/portable/glibc_2_28_pins.cpp)
+  set(_wraps)
+  foreach(_symbol ${ARAPGS_GLIBC_PINNED})
+    list(APPEND _wraps "-Wl,--wrap=${_symbol}")
+  endforeach()
   target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc -Wl,--gc-sections
                       -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map
-                      -Wl,--enable-new-dtags)
+                      -Wl,--enable-new-dtags ${_wraps})
+  target_link_libraries(${target} PRIVATE "-Wl,--push-state,--no-as-needed" "-l:libpthread.so.0" "-l:libdl.so.2" "-Wl,--pop-state")
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
   set_target_properties(${target} PROPERTIES BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
   if(ARAPGS_BUNDLE_OPENMP)
@@ -113,6 +130,53 @@ else()
   # Only PyInit__core exported, as in the portable build: see the note on libzstd.a above.
   target_link_options(_core PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
 endif()
+
+# The same engine for x86-64-v3 (AVX2, FMA, BMI2): every source of _core's areas
+# compiled once more into one module, _core_avx2.<abi>.so, whose init function is
+# still PyInit__core (arap_gs/engine_choice.py loads it as arap_gs._core where the
+# CPU has x86-64-v3, the baseline _core elsewhere). A separate module rather than
+# AVX2 functions inside _core: Eigen picks its vector width when a header is
+# compiled, so an AVX2 copy of any kernel inside one module would bring AVX2 copies
+# of Eigen's inline templates, which the linker may hand to the baseline code too.
+# Two modules keep every AVX2 instruction out of the baseline one (checked by
+# tests/test_engine_choice.py).
+if(ARAPGS_AVX2_ENGINE)
+  set(_avx2_sources ${_binding_sources})
+  foreach(_area core io formats spatial deform camera metrics render)
+    file(GLOB _area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${_area}/*.cpp)
+    list(APPEND _avx2_sources ${_area_sources})
+  endforeach()
+  pybind11_add_module(_core_avx2 MODULE ${_avx2_sources})
+  target_compile_options(_core_avx2 PRIVATE -march=x86-64-v3)
+  target_include_directories(_core_avx2 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(_core_avx2 PRIVATE Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+                        ${ARAPGS_MINIZIP_STATIC} ${ARAPGS_WEBP_STATIC} ${ARAPGS_ZSTD_STATIC} ZLIB::ZLIB)
+  if(ARAPGS_SHARPYUV_STATIC)
+    target_link_libraries(_core_avx2 PRIVATE ${ARAPGS_SHARPYUV_STATIC})
+  endif()
+  # The formats area's bit-exactness with splat-transform (no fused multiply-adds), as above.
+  file(GLOB _formats_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/formats/*.cpp)
+  set_source_files_properties(${_formats_sources} PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+  set_target_properties(_core_avx2 PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+    LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
+  if(NOT ARAPGS_SANITIZE AND NOT ARAPGS_FUZZ)
+    arapgs_portable_module(_core_avx2)
+  else()
+    target_link_options(_core_avx2 PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
+  endif()
+endif()
+
+# arap_gs._cpu_level: whether this CPU (as CPUID reports it, also under an emulator)
+# runs x86-64-v3; plain C API, no engine, so that asking never loads an engine.
+pybind11_add_module(_cpu_level MODULE ${CMAKE_CURRENT_SOURCE_DIR}/bindings/cpu_level/module_cpu_level.cpp)
+target_link_options(_cpu_level PRIVATE -static-libstdc++ -static-libgcc
+                    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/bindings/module_exports.map)
+set_target_properties(_cpu_level PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${ARAPGS_PACKAGE_DIR}"
+  LIBRARY_OUTPUT_DIRECTORY_RELEASE "${ARAPGS_PACKAGE_DIR}"
+  LIBRARY_OUTPUT_DIRECTORY_DEBUG "${ARAPGS_PACKAGE_DIR}")
 
 # Image I/O is a module of its own (arap_gs._image): OpenImageIO's ~260 shared
 # libraries would otherwise load with every `import arap_gs._core`.

@@ -10,11 +10,15 @@ arap_gs.bridge.prior_models.BUNDLED) goes in as arap_gs/models/, copied from
 the model cache that scripts/setup.sh fills (CACHE; default $ARAPGS_MODEL_CACHE
 or .cache/models) and checked against its sha256; a zip without it (Refine's
 default then fails) is made only when asked for (--without-models).
-Refuses a zip that lacks a requested ABI's ``_core``; a zip for one ABI only
-is made by naming it (``--abis cp311``), and the output says so. Checks that
-the manifest's version equals ``__version__`` and that every ``_core`` needs
-no system library but glibc and files bundled in the zip (libgomp.so.1), and
-writes the zip through a temporary name.
+Refuses a zip that lacks a requested ABI's engine (``_core``, its AVX2 build
+``_core_avx2`` and ``_cpu_level``, which chooses between them); a zip for one
+ABI only is made by naming it (``--abis cp311``), and the output says so.
+Checks that the manifest's version equals ``__version__``, that every engine
+module needs no system library but glibc and files bundled in the zip
+(libgomp.so.1, libz.so.1), and that these and the bundled files need at most
+glibc 2.28, naming the symbols that break it; writes the zip through a
+temporary name. (``_image`` and ``_refine`` link the build system's
+OpenImageIO and libtorch and need what those need: docs/platforms.md.)
 """
 
 import argparse
@@ -56,21 +60,41 @@ def package_files(package, abis):
             yield os.path.join(folder, name)
 
 
+GLIBC_FLOOR = "2.28"  # official Blender's own (docs/platforms.md)
+ENGINE_STEMS = ("_core", "_core_avx2", "_cpu_level")  # the baseline build, the AVX2 one, the CPU check
+BUNDLED_LIBRARIES = ("libgomp.so.1", "libz.so.1")
+
+
+def check_floor(path):
+    """Exits naming the symbols when the binary needs a glibc above GLIBC_FLOOR."""
+    above = ElfInfo(path).symbols_above("GLIBC_", GLIBC_FLOOR)
+    if above:
+        sys.exit(f"make_addon_zip: {os.path.basename(path)} needs glibc above {GLIBC_FLOOR} for "
+                 + ", ".join(f"{symbol} ({version})" for symbol, _, version in above)
+                 + " (docs/platforms.md, glibc 2.28)")
+
+
 def check_engine(package, files, abis):
-    """Exits unless each ABI has its _core and every _core's libraries are glibc or in the zip."""
+    """Exits unless each ABI has its engine builds, every one's libraries are glibc or in the zip and
+    they and the bundled libraries need at most glibc 2.28."""
     names = {os.path.basename(f) for f in files if os.path.dirname(f) == package}
+    for library in BUNDLED_LIBRARIES:
+        if library in names:
+            check_floor(os.path.join(package, library))
     for abi in abis:
-        core = f"_core.cpython-{abi[2:]}-x86_64-linux-gnu.so"
-        if core not in names:
-            how = "bash scripts/setup.sh" if abi == "cp311" else "/usr/bin/python3 scripts/lanes/build_cp313.py"
-            sys.exit(f"make_addon_zip: no compiled {core} in {package} ({ABIS[abi]}); build it ({how}), "
-                     f"or name the ABIs this zip is for (--abis {','.join(a for a in abis if a != abi) or 'cp311'})")
-        info = ElfInfo(os.path.join(package, core))
-        foreign = [lib for lib in info.needed if lib not in GLIBC_LIBRARIES and lib not in names]
-        if foreign:
-            sys.exit(f"make_addon_zip: {core} needs {', '.join(foreign)}, which is neither glibc nor in the "
-                     f"package (bundled files must sit next to it; see docs/platforms.md)")
-        yield abi, info.glibc_minimum()
+        for stem in ENGINE_STEMS:
+            module = f"{stem}.cpython-{abi[2:]}-x86_64-linux-gnu.so"
+            if module not in names:
+                how = "bash scripts/setup.sh" if abi == "cp311" else "/usr/bin/python3 scripts/lanes/build_cp313.py"
+                sys.exit(f"make_addon_zip: no compiled {module} in {package} ({ABIS[abi]}); build it ({how}), "
+                         f"or name the ABIs this zip is for (--abis {','.join(a for a in abis if a != abi) or 'cp311'})")
+            info = ElfInfo(os.path.join(package, module))
+            foreign = [lib for lib in info.needed if lib not in GLIBC_LIBRARIES and lib not in names]
+            if foreign:
+                sys.exit(f"make_addon_zip: {module} needs {', '.join(foreign)}, which is neither glibc nor in the "
+                         f"package (bundled files must sit next to it; see docs/platforms.md)")
+            check_floor(os.path.join(package, module))
+        yield abi, ElfInfo(os.path.join(package, f"_core.cpython-{abi[2:]}-x86_64-linux-gnu.so")).glibc_minimum()
 
 
 def model_files(cache):

@@ -4,11 +4,14 @@ import hashlib
 import re
 import shutil
 import subprocess
+import sys
 import zipfile
 
 import arap_gs
 from arap_gs.bridge.prior_models import BUNDLED, MODEL_FILES
 from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
 
 
 def package(*args):
@@ -24,9 +27,11 @@ def test_zip_holds_package_engine_and_both_manifests(tmp_path):
     names = zipfile.ZipFile(path).namelist()
     assert all(n.startswith("arap_gs/") for n in names)
     assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
-    # Both Python ABIs side by side (3.11: Blender 3.4 - 5.0; 3.13: 5.1+), OpenMP's runtime and zlib.
+    # Both Python ABIs side by side (3.11: Blender 3.4 - 5.0; 3.13: 5.1+), each with its baseline and
+    # AVX2 engine and the CPU check that picks one, OpenMP's runtime and zlib.
     for abi in ("311", "313"):
-        assert f"arap_gs/_core.cpython-{abi}-x86_64-linux-gnu.so" in names
+        for stem in ("_core", "_core_avx2", "_cpu_level"):
+            assert f"arap_gs/{stem}.cpython-{abi}-x86_64-linux-gnu.so" in names
         assert re.search(rf"cp{abi} .*_core needs glibc >= 2\.\d+", proc.stderr), proc.stderr
     assert "arap_gs/libgomp.so.1" in names and "arap_gs/libz.so.1" in names
     for built in (ROOT / "addon" / "arap_gs").glob("_*.cpython-*.so"):  # _image and _refine, when built
@@ -91,6 +96,46 @@ def test_a_core_needing_an_unbundled_library_is_refused(tmp_path):
     (package / "libgomp.so.1").unlink()
     proc = make_zip(package)
     assert proc.returncode != 0 and "needs libgomp.so.1" in proc.stderr
+
+
+def test_a_bundled_library_above_the_glibc_floor_is_refused_by_symbol(tmp_path):
+    """Debian 12's own libgomp, not lowered (scripts/glibc_floor.py), asks GLIBC_2.34 for pthread_create."""
+    package = fake_package(tmp_path, ["311", "313"])
+    system_gomp = subprocess.run(["g++", "-print-file-name=libgomp.so.1"], capture_output=True, text=True,
+                                 check=True).stdout.strip()
+    shutil.copyfile(system_gomp, package / "libgomp.so.1")
+    proc = make_zip(package, "--without-models")
+    assert proc.returncode != 0, proc.stderr
+    assert "libgomp.so.1 needs glibc above 2.28 for" in proc.stderr and "pthread_create (GLIBC_2.34)" in proc.stderr
+
+
+def newest_lane():
+    import table
+
+    return max((lane for lane in table.lanes() if lane.runner != "blender"),
+               key=lambda lane: tuple(int(p) for p in lane.blender.split(".")))
+
+
+def test_the_zip_passes_blenders_own_extension_validate(addon_zip):
+    """`blender --command extension validate` of the newest Blender: its blender_ext.py, run by its Python."""
+    import roots
+
+    lane = newest_lane()
+    problem = lane.problem()
+    assert problem is None, problem
+    tools = sorted(lane.env_dir.glob("lib/python3*/site-packages/bpy/*/scripts/addons_core/bl_pkg/cli/blender_ext.py"))
+    assert len(tools) == 1, tools
+    inside = "/" + str(tools[0].relative_to(lane.root)) if lane.root else str(tools[0])
+    argv = [lane.python_in_lane, inside, "validate", f"/zip/{addon_zip.name}"]
+    binds = [(str(addon_zip.parent), "/zip", True)]
+    if lane.root:
+        proc = roots.run_in_root(lane.root, argv, binds=binds, capture_output=True, text=True)
+    else:
+        proc = subprocess.run([*argv[:3], str(addon_zip)], capture_output=True, text=True)
+    assert proc.returncode == 0 and "Success parsing TOML" in proc.stdout, proc.stdout + proc.stderr
+    manifest = zipfile.ZipFile(addon_zip).read("arap_gs/blender_manifest.toml").decode()
+    assert re.search(r'^platforms = \["linux-x64"\]', manifest, re.M)
+    print(f"zip {addon_zip.name}: {addon_zip.stat().st_size / 1e6:.1f} MB")
 
 
 def test_version_mismatch_is_refused(tmp_path):

@@ -129,7 +129,13 @@ def test_engine_runs_from_the_zip_alone(portable_run):
 
     lane, results, out = portable_run
     engine = step(results, "engine")
-    assert engine["core"].endswith(f"/arap_gs/_core.cpython-{lane.abi[2:]}-x86_64-linux-gnu.so")
+    # The engine build this CPU runs (addon/arap_gs/engine_choice.py): the AVX2 one where it has x86-64-v3.
+    from arap_gs import _cpu_level
+
+    stem = "_core_avx2" if _cpu_level.runs_x86_64_v3() else "_core"
+    # The root's own glibc: Debian 11's 2.31 is below the build machines' (2.36, 2.41).
+    assert engine["glibc"] == {"bullseye": "glibc 2.31", "trixie": "glibc 2.41"}[lane.root_spec["suite"]]
+    assert engine["core"].endswith(f"/arap_gs/{stem}.cpython-{lane.abi[2:]}-x86_64-linux-gnu.so")
     # OpenMP's runtime is the copy in the zip: the clean root has none of its own.
     assert engine["openmp"] == [engine["core"].rsplit("/", 1)[0] + "/libgomp.so.1"]
     recipe = arap_gs.load_recipe(out / "engine_recipe.json")

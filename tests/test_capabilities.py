@@ -1,6 +1,8 @@
 """arap_gs.capabilities: what image I/O and refinement lack, from the modules' ELF headers
 (the clean-root lane checks the missing case for real: tests/test_blender_lanes.py)."""
 
+import importlib
+
 from arap_gs import capabilities
 from arap_gs.elf_info import ElfInfo
 
@@ -10,7 +12,10 @@ def test_everything_is_available_on_the_build_machine():
     assert capabilities.short_problem("refinement") is None
     from arap_gs import native
 
-    assert capabilities.module_file("_core") == native.core().__file__
+    # The engine build this CPU runs (engine_choice.py): _core_avx2 where it has x86-64-v3, else _core.
+    level = importlib.import_module(capabilities.__name__.rsplit(".", 1)[0] + "._cpu_level")
+    stem = "_core_avx2" if level.runs_x86_64_v3() else "_core"
+    assert capabilities.module_file(stem) == native.core().__file__
     assert capabilities.module_file("_no_such_module") is None
 
 

@@ -1,9 +1,12 @@
-"""The compiled engine ``_core`` needs nothing of the system but glibc (docs/platforms.md).
+"""The compiled engine needs nothing of the system but glibc 2.28 (docs/platforms.md).
 
-It links the C++ runtime statically, exports only its init function, finds OpenMP's
-runtime next to itself ($ORIGIN) and asks for no glibc newer than 2.35 (Ubuntu
-22.04), also when built on Debian 13 (glibc 2.41; the C23 strtol family is defined
-inside the module: native/bindings/portable/glibc_c23_strtol.cpp).
+Both builds of ``_core`` (the baseline and ``_core_avx2``, engine_choice.py) link the
+C++ runtime statically, export only their init function, find OpenMP's runtime and zlib
+next to themselves ($ORIGIN) and ask for no glibc newer than 2.28 (Rocky / Alma 8, what
+official Blender needs), also when built on Debian 13 (glibc 2.41): the functions whose
+newest version is newer are pinned to an old one or defined inside the module
+(native/bindings/portable/), and the bundled libgomp's pthread symbols are unversioned
+(scripts/glibc_floor.py). A failure names every symbol above the floor.
 """
 
 import os
@@ -16,30 +19,82 @@ import pytest
 from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
+sys.path.insert(0, str(ROOT / "scripts"))
 from arap_gs.elf_info import GLIBC_LIBRARIES, ElfInfo, version_key  # noqa: E402
 
 PACKAGE = ROOT / "addon" / "arap_gs"
-CORES = sorted(PACKAGE.glob("_core.cpython-*.so"))
-GLIBC_FLOOR = "2.35"
+CORES = sorted(PACKAGE.glob("_core.cpython-*.so")) + sorted(PACKAGE.glob("_core_avx2.cpython-*.so"))
+PORTABLE = CORES + sorted(PACKAGE.glob("_cpu_level.cpython-*.so")) + [PACKAGE / "libgomp.so.1", PACKAGE / "libz.so.1"]
+GLIBC_FLOOR = "2.28"
+
+
+def assert_within_glibc_floor(info, name):
+    above = info.symbols_above("GLIBC_", GLIBC_FLOOR)
+    assert not above, f"{name} needs glibc above {GLIBC_FLOOR} for " + ", ".join(
+        f"{symbol} ({version}, {library})" for symbol, library, version in above)
+    assert version_key("GLIBC_" + (info.glibc_minimum() or "0")) <= version_key("GLIBC_" + GLIBC_FLOOR), \
+        info.version_needs
+
+
+@pytest.mark.parametrize("binary", PORTABLE, ids=lambda p: p.name)
+def test_every_portable_binary_needs_at_most_glibc_2_28_and_no_system_cxx_runtime(binary):
+    info = ElfInfo(binary)
+    assert_within_glibc_floor(info, binary.name)
+    # The C++ runtime is inside (static): no GLIBCXX_ / CXXABI_ versions asked of a system libstdc++.
+    assert not [v for vs in info.version_needs.values() for v in vs if v.startswith(("GLIBCXX_", "CXXABI_"))]
+    assert set(info.needed) <= GLIBC_LIBRARIES | {"libgomp.so.1", "libz.so.1"}, info.needed
 
 
 @pytest.mark.parametrize("core", CORES, ids=lambda p: p.name)
 def test_core_needs_only_glibc_and_its_bundled_openmp_and_zlib(core):
     info = ElfInfo(core)
     assert set(info.needed) - GLIBC_LIBRARIES == {"libgomp.so.1", "libz.so.1"}, info.needed
+    # Before glibc 2.34 the pinned pthread functions and libgomp's dlopen live in these two.
+    assert {"libpthread.so.0", "libdl.so.2"} <= set(info.needed)
     assert info.runpath == ["$ORIGIN"]
-    assert version_key(info.glibc_minimum()) <= version_key(GLIBC_FLOOR), info.version_needs
-    # The bundled libgomp provides every OpenMP version the module asks for, and is no newer in glibc.
+    # The bundled libgomp provides every OpenMP version the module asks for.
     gomp = ElfInfo(PACKAGE / "libgomp.so.1")
     assert gomp.soname == "libgomp.so.1"
     assert set(info.version_needs["libgomp.so.1"]) <= set(gomp.version_defs)
     assert set(gomp.needed) <= GLIBC_LIBRARIES
-    assert version_key(gomp.glibc_minimum()) <= version_key(GLIBC_FLOOR)
-    # zlib (the splat formats' gzip and zip streams): bundled the same way, asking glibc only.
     zlib = ElfInfo(PACKAGE / "libz.so.1")
     assert zlib.soname == "libz.so.1"
     assert set(zlib.needed) <= GLIBC_LIBRARIES
-    assert version_key(zlib.glibc_minimum()) <= version_key(GLIBC_FLOOR)
+
+
+def test_the_floor_check_names_the_symbols_above_it():
+    """The check reads the symbols themselves: Debian 12's own libgomp is above the floor for its
+    pthread functions (what glibc_floor.py unversions in the bundled copy)."""
+    import glibc_floor
+
+    system_gomp = subprocess.run(["g++", "-print-file-name=libgomp.so.1"], capture_output=True, text=True,
+                                 check=True).stdout.strip()
+    above = ElfInfo(os.path.realpath(system_gomp)).symbols_above("GLIBC_", GLIBC_FLOOR)
+    assert ("pthread_create", "libc.so.6", "GLIBC_2.34") in above
+    with open(os.path.realpath(system_gomp), "rb") as f:
+        data = f.read()
+    lowered = ElfInfo.__new__(ElfInfo)
+    lowered.data = glibc_floor.lowered(data)
+    lowered._read_dynamic()
+    assert lowered.symbols_above("GLIBC_", GLIBC_FLOOR) == []
+    # A changed function (not a moved one) is refused by name; the module's own pins are not applied to
+    # prebuilt libraries.
+    core = (PACKAGE / "_core.cpython-311-x86_64-linux-gnu.so").read_bytes()
+    with pytest.raises(glibc_floor.FloorError):
+        glibc_floor.lowered(core, "2.20")
+
+
+def test_exceptions_unwind_through_the_engine(tmp_path):
+    """C++ exceptions are found by the unwinder through the module's own _dl_find_object
+    (native/bindings/portable/glibc_2_28_pins.cpp) and reach Python as the engine's errors."""
+    bad = tmp_path / "bad.ply"
+    bad.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nend_header\n\0")
+    code = ("import sys, arap_gs\n"
+            "try:\n    arap_gs.load_ply(sys.argv[1])\nexcept Exception as e:\n    print(type(e).__name__, e)\n")
+    for engine in ("baseline", "avx2"):
+        env = dict(os.environ, PYTHONPATH=str(ROOT / "addon"), ARAPGS_ENGINE=engine)
+        out = subprocess.run([sys.executable, "-c", code, str(bad)], env=env, capture_output=True, text=True)
+        assert out.returncode == 0 and str(bad) in out.stdout, out.stdout + out.stderr
 
 
 @pytest.mark.parametrize("core", CORES, ids=lambda p: p.name)
@@ -51,14 +106,16 @@ def test_core_exports_only_its_init_function(core):
 
 def test_both_abis_are_built():
     assert [p.name for p in CORES] == ["_core.cpython-311-x86_64-linux-gnu.so",
-                                       "_core.cpython-313-x86_64-linux-gnu.so"]
+                                       "_core.cpython-313-x86_64-linux-gnu.so",
+                                       "_core_avx2.cpython-311-x86_64-linux-gnu.so",
+                                       "_core_avx2.cpython-313-x86_64-linux-gnu.so"]
 
 
 def test_every_library_a_core_in_the_zip_needs_is_glibc_or_in_the_zip(addon_zip, tmp_path):
     with zipfile.ZipFile(addon_zip) as z:
         names = set(z.namelist())
-        cores = [n for n in names if os.path.basename(n).startswith("_core.") and n.endswith(".so")]
-        assert len(cores) == 2
+        cores = [n for n in names if os.path.basename(n).startswith(("_core.", "_core_avx2.")) and n.endswith(".so")]
+        assert len(cores) == 4
         for name in cores:
             info = ElfInfo(z.extract(name, tmp_path))
             folder = os.path.dirname(name)

@@ -14,6 +14,7 @@ GLIBC_LIBRARIES = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "l
                    "ld-linux-x86-64.so.2"}
 DT_NULL, DT_NEEDED, DT_STRTAB, DT_SONAME, DT_RPATH, DT_RUNPATH = 0, 1, 5, 14, 15, 29
 DT_VERDEF, DT_VERDEFNUM, DT_VERNEED, DT_VERNEEDNUM = 0x6ffffffc, 0x6ffffffd, 0x6ffffffe, 0x6fffffff
+DT_VERSYM = 0x6ffffff0
 
 
 class ElfInfo:
@@ -56,6 +57,7 @@ class ElfInfo:
                     break
                 entries.append((tag, value))
         values = dict(entries)
+        self.dynamic = values
         strtab = self._offset(values[DT_STRTAB]) if DT_STRTAB in values else None
         self.needed = [self._string(strtab, v) for t, v in entries if t == DT_NEEDED]
         self.soname = self._string(strtab, values[DT_SONAME]) if DT_SONAME in values else None
@@ -82,6 +84,52 @@ class ElfInfo:
                     self.version_defs.append(self._string(strtab, struct.unpack_from("<I", self.data, pos + aux)[0]))
                 pos += next_def
 
+    def dynamic_symbols(self):
+        """[(name, version index, undefined)] of .dynsym, in table order (from the section headers)."""
+        shoff, = struct.unpack_from("<Q", self.data, 0x28)
+        shentsize, shnum = struct.unpack_from("<HH", self.data, 0x3A)
+        for i in range(shnum):
+            _, kind, _, _, offset, size, link, _, _, entsize = struct.unpack_from("<IIQQQQIIQQ", self.data,
+                                                                                 shoff + i * shentsize)
+            if kind == 11:  # SHT_DYNSYM; its sh_link is the string table's section
+                strtab = struct.unpack_from("<Q", self.data, shoff + link * shentsize + 0x18)[0]
+                versym = self._offset(self.dynamic[DT_VERSYM]) if DT_VERSYM in self.dynamic else None
+                symbols = []
+                for n in range(size // entsize):
+                    name, _, _, section = struct.unpack_from("<IBBH", self.data, offset + n * entsize)
+                    index = struct.unpack_from("<H", self.data, versym + 2 * n)[0] if versym is not None else 1
+                    symbols.append((self._string(strtab, name), index, section == 0))
+                return symbols
+        return []
+
+    def version_need_entries(self):
+        """{version index: (library, version, file offset of its Vernaux entry)}."""
+        entries = {}
+        if DT_VERNEED in self.dynamic:
+            strtab = self._offset(self.dynamic[DT_STRTAB])
+            pos = self._offset(self.dynamic[DT_VERNEED])
+            for _ in range(self.dynamic.get(DT_VERNEEDNUM, 0)):
+                _, count, file_name, aux, next_need = struct.unpack_from("<HHIII", self.data, pos)
+                apos = pos + aux
+                for _ in range(count):
+                    _, _, other, name, next_aux = struct.unpack_from("<IHHII", self.data, apos)
+                    entries[other] = (self._string(strtab, file_name), self._string(strtab, name), apos)
+                    apos += next_aux
+                pos += next_need
+        return entries
+
+    def symbols_above(self, prefix, floor):
+        """[(symbol, library, version)] of the undefined symbols bound to a version above floor,
+        e.g. symbols_above("GLIBC_", "2.28") -> [("hypot", "libm.so.6", "GLIBC_2.35"), ...]."""
+        needs = self.version_need_entries()
+        limit = version_key(prefix + floor)
+        found = []
+        for name, index, undefined in self.dynamic_symbols():
+            library, version, _ = needs.get(index & 0x7FFF, (None, "", None))
+            if undefined and version.startswith(prefix) and version_key(version) > limit:
+                found.append((name, library, version))
+        return sorted(found)
+
     def glibc_minimum(self):
         """The highest GLIBC_x.y version required ("2.35"), or None."""
         versions = [v for vs in self.version_needs.values() for v in vs if v.startswith("GLIBC_")]
@@ -101,6 +149,8 @@ def main(paths):
               f"  glibc   >= {info.glibc_minimum()}")
         for library, versions in sorted(info.version_needs.items()):
             print(f"  {library}: {' '.join(versions)}")
+        for symbol, library, version in info.symbols_above("GLIBC_", "2.28"):
+            print(f"  above GLIBC_2.28: {symbol} ({library}, {version})")
 
 
 if __name__ == "__main__":

@@ -6,13 +6,17 @@ built for another Python, :func:`native_available` is False and
 :func:`core`, which raises :class:`ImportError` with that explanation.
 """
 
+import os
 import sys
+
+from . import engine_choice
 
 _core = None
 _error = None
 
 try:
-    from . import _core  # noqa: F811
+    # The baseline build or the AVX2 one, whichever this CPU runs (engine_choice.py).
+    _core = engine_choice.load_core(__package__, os.path.dirname(os.path.abspath(__file__)))
 except ImportError as exc:  # pragma: no cover - exercised by the add-on test without the module
     _error = (
         f"The ARAP-GS native engine (arap_gs._core) could not be loaded: {exc}. "

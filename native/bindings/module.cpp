@@ -9,6 +9,12 @@ namespace py = pybind11;
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "ARAP-GS native engine (see arap_gs for the documented Python API)";
+  // Which build this is: the baseline _core or _core_avx2 (arap_gs/engine_choice.py).
+#if defined(__AVX2__) && defined(__FMA__)
+  m.attr("instruction_set") = "x86-64-v3";
+#else
+  m.attr("instruction_set") = "x86-64-v2";
+#endif
   auto& solver_error = py::register_exception<arapgs::SolverError>(m, "SolverError", PyExc_RuntimeError);
   auto& cancelled = py::register_exception<arapgs::Cancelled>(m, "Cancelled", PyExc_RuntimeError);
   auto& output_error = py::register_exception<arapgs::OutputError>(m, "OutputError", PyExc_OSError);

@@ -28,7 +28,10 @@ def test_optional_capabilities_are_available_where_their_libraries_are(addon):
 
     capabilities = importlib.import_module(addon.__name__ + ".capabilities")
     assert capabilities.problems() == {}
-    assert capabilities.module_file("_core") == addon.native.core().__file__
+    # The engine build this CPU runs (engine_choice.py): _core_avx2 where it has x86-64-v3, else _core.
+    level = importlib.import_module(capabilities.__name__.rsplit(".", 1)[0] + "._cpu_level")
+    stem = "_core_avx2" if level.runs_x86_64_v3() else "_core"
+    assert capabilities.module_file(stem) == addon.native.core().__file__
 
 
 def test_every_property_callback_reaches_its_function_by_name(addon):

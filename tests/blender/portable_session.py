@@ -44,7 +44,7 @@ def engine_step(pkg, data, out):
     import arap_gs.native
 
     return {"gaussians": int(len(p)), "nodes": report["nodes"], "core": arap_gs.native.core().__file__,
-            "openmp": mapped("libgomp")}
+            "openmp": mapped("libgomp"), "glibc": os.confstr("CS_GNU_LIBC_VERSION")}
 
 
 def addon_step(pkg, data, out):
