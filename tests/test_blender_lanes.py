@@ -5,7 +5,9 @@ Each lane with ``checks: all`` installs the built zip into a fresh user folder
 tests/blender/check_*.py inside that Blender (tests/blender/run.py's default set;
 an SPZ file made with splat-transform is given as ARAPGS_TEST_SPZ). The lane
 ``bpy-5.3.1-clean`` runs tests/blender/portable_session.py in a Debian 13 root
-without compilers, libtorch or OpenImageIO: the zip alone must deform there.
+without compilers, libtorch or OpenImageIO: the zip alone must deform there; so does
+``bpy-4.5.18-bullseye``, in a Debian 11 root (glibc 2.31) with a CPython 3.11 built
+there.
 A lane that is not prepared fails with the reason (scripts/lanes/prepare.py,
 which scripts/test.sh runs, prepares them). See docs/platforms.md.
 """
@@ -156,12 +158,18 @@ def test_addon_deforms_and_exports_from_the_zip_alone(portable_run):
     np.testing.assert_allclose(arap_gs.load_ply(out / "addon_edited.ply").means, expected.means, rtol=0, atol=1e-5)
 
 
+# The versions of OpenImageIO and libtorch each ABI's _image and _refine are built against (Debian 12, 13).
+OPTIONAL_LIBRARY_VERSIONS = {"cp311": ("2.4", "1.13"), "cp313": ("2.5", "2.6")}
+
+
 def test_missing_libraries_are_reported(portable_run):
+    lane = portable_run[0]
     missing = step(portable_run[1], "missing")
     assert "libOpenImageIO" in missing["image_io_error"], missing
     assert missing["refine_error"] and "libtorch" in missing["refine_error"], missing
     # The panel's text, predicted from the ELF headers, names each library and its Debian package.
     predicted = missing["capabilities"]
     assert sorted(predicted) == ["image I/O", "refinement"], predicted
-    assert "libOpenImageIO.so.2.5" in predicted["image I/O"] and "libopenimageio2.5" in predicted["image I/O"]
-    assert "libtorch_cpu.so.2.6" in predicted["refinement"] and "libtorch2.6" in predicted["refinement"]
+    oiio, torch = OPTIONAL_LIBRARY_VERSIONS[lane.abi]
+    assert f"libOpenImageIO.so.{oiio}" in predicted["image I/O"] and f"libopenimageio{oiio}" in predicted["image I/O"]
+    assert f"libtorch_cpu.so.{torch}" in predicted["refinement"] and f"libtorch{torch}" in predicted["refinement"]

@@ -27,6 +27,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import build_cp313  # noqa: E402
 import roots  # noqa: E402
+import source_python  # noqa: E402
 import table  # noqa: E402
 from roots import log  # noqa: E402
 
@@ -117,10 +118,11 @@ def make_venv(lane):
 def make_root_venv(lane):
     """The lane's environment inside its Debian root."""
     root = roots.ensure_root(lane.root_name, lane.root_spec)
+    python = source_python.root_python(lane.root_name, table.load()["roots"])
     inside = f"{table.LANE_DIR_IN_ROOT}/{lane.id}"
     shutil.rmtree(lane.env_dir, ignore_errors=True)
     run = dict(capture_output=True, text=True)
-    checked(roots.run_in_root(root, ["python3", "-m", "venv", "--system-site-packages", inside], **run),
+    checked(roots.run_in_root(root, [python, "-m", "venv", "--system-site-packages", inside], **run),
             f"making the virtual environment {inside} in {lane.root_name}")
     (lane.env_dir / "requirements.txt").write_text(lane.requirements())
     binds = [(str(wheels_dir()), "/wheels", True)]
@@ -136,6 +138,7 @@ def prepare(lane):
         return
     if lane.root is not None:
         roots.ensure_root(lane.root_name, lane.root_spec)
+        source_python.root_python(lane.root_name, table.load()["roots"])
     if lane.stamp.is_file() and json.loads(lane.stamp.read_text()) == lane.stamp_content():
         return
     download_wheels(lane)

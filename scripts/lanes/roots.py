@@ -18,29 +18,13 @@ import shutil
 import subprocess
 import sys
 
-from table import cache_dir
+# The floor plan of scripts/lanes/: table.py (lanes.json, where everything is, whether a
+# lane or root matches the table) imports nothing of the others; this module (making and
+# entering roots) builds on it; prepare.py, build_cp313.py, launch.py and run_checks.py
+# build on both. Never the other way round.
+from table import STAMP, root_path, root_problem, stamp_content  # noqa: F401 (used here and by callers)
 
-STAMP = ".arapgs-root.json"
 PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
-
-
-def root_path(name):
-    return cache_dir() / "roots" / name
-
-
-def stamp_content(spec):
-    return {"suite": spec["suite"], "mirror": spec["mirror"], "variant": "minbase",
-            "packages": sorted(spec["packages"])}
-
-
-def root_problem(name, spec):
-    """Why the root cannot be used (None when it is made and matches lanes.json)."""
-    stamp = root_path(name) / STAMP
-    if not stamp.is_file():
-        return f"Debian root {name} is not made ({root_path(name)}): run /usr/bin/python3 scripts/lanes/prepare.py"
-    if json.loads(stamp.read_text()) != stamp_content(spec):
-        return f"Debian root {name} was made from another lanes.json: run /usr/bin/python3 scripts/lanes/prepare.py"
-    return None
 
 
 def mounts_under(path):

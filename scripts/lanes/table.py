@@ -12,7 +12,9 @@ lane downloads or builds lives in the cache, ``$ARAPGS_CACHE`` (default
     roots/<root name>/          a Debian root (debootstrap); its lanes' environments are in /opt/lanes/<id>
     build/cp313/                the CMake build folder of the cp313 modules (inside the root: /build)
 
-Used by prepare.py (makes the lanes), run_checks.py and the tests (run them).
+Used by prepare.py (makes the lanes), run_checks.py and the tests (run them). This
+module is the floor of scripts/lanes/: it imports none of the others (roots.py,
+which makes and enters the roots, builds on it).
 """
 
 import json
@@ -27,6 +29,56 @@ LANE_DIR_IN_ROOT = "/opt/lanes"  # where a root's lane environments are, seen fr
 
 def cache_dir():
     return pathlib.Path(os.environ.get("ARAPGS_CACHE") or pathlib.Path.home() / ".cache" / "arap_gs")
+
+
+STAMP = ".arapgs-root.json"  # in each root: what it was made from (roots.py)
+
+
+def root_path(name):
+    return cache_dir() / "roots" / name
+
+
+def stamp_content(spec):
+    """What a root made from its lanes.json entry records in its stamp."""
+    return {"suite": spec["suite"], "mirror": spec["mirror"], "variant": "minbase",
+            "packages": sorted(spec["packages"])}
+
+
+def root_problem(name, spec):
+    """Why the root cannot be used (None when it is made and matches lanes.json)."""
+    stamp = root_path(name) / STAMP
+    if not stamp.is_file():
+        return f"Debian root {name} is not made ({root_path(name)}): run /usr/bin/python3 scripts/lanes/prepare.py"
+    if json.loads(stamp.read_text()) != stamp_content(spec):
+        return f"Debian root {name} was made from another lanes.json: run /usr/bin/python3 scripts/lanes/prepare.py"
+    return None
+
+
+PYTHON_STAMP = ".arapgs-python.json"  # in a source-built Python's prefix (source_python.py)
+
+
+def root_python_spec(name, roots):
+    """The source-built Python a root has (its own "python_source", or the one copied from the root
+    named by "python_from"), or None: the root's Debian python3 serves."""
+    spec = roots[name]
+    if "python_from" in spec:
+        return roots[spec["python_from"]]["python_source"]
+    return spec.get("python_source")
+
+
+def python_problem(name, roots):
+    """Why the root's source-built Python is missing or stale (None when it matches lanes.json or the root
+    needs none)."""
+    spec = root_python_spec(name, roots)
+    if spec is None:
+        return None
+    stamp = root_path(name) / spec["prefix"].lstrip("/") / PYTHON_STAMP
+    how = "run /usr/bin/python3 scripts/lanes/prepare.py"
+    if not stamp.is_file():
+        return f"the Python {spec['version']} of Debian root {name} is not built: {how}"
+    if json.loads(stamp.read_text()) != spec:
+        return f"the Python of Debian root {name} was built from another lanes.json: {how}"
+    return None
 
 
 def load():
@@ -100,9 +152,8 @@ class Lane:
         if self.error_file.is_file():
             return f"lane {self.id} could not be prepared (scripts/lanes/prepare.py): {self.error_file.read_text()}"
         if self.root is not None:
-            from roots import root_problem  # here: roots.py imports this module
-
-            problem = root_problem(self.root_name, self.root_spec)
+            problem = root_problem(self.root_name, self.root_spec) or python_problem(self.root_name,
+                                                                                     load()["roots"])
             if problem:
                 return problem
         how = f"run /usr/bin/python3 scripts/lanes/prepare.py {self.id}"
