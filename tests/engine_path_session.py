@@ -4,7 +4,8 @@
 
 Run by tests/test_engine_choice.py natively with each build and under qemu-user
 with a CPU without AVX; kept small because the emulator is slow. Writes
-OUT_DIR/edited.ply and edited.spz (the exports), render.npy (an RGB render of the
+OUT_DIR/edited.ply and edited.spz (the exports, default interpolation), edited_rigid.ply
+(the rigid interpolation's export), render.npy (an RGB render of the
 edited scene) and session.json (the loaded build's instruction set, the solve's
 energies).
 """
@@ -26,6 +27,10 @@ def main(out):
         {"kind": "anchor", "center": [-0.9, 0.0, 0.0], "radius": 0.25},
         {"kind": "drag", "center": [0.9, 0.0, 0.0], "radius": 0.25, "translate": [0.0, 0.4, 0.0],
          "rotate": {"axis": [0, 0, 1], "degrees": 60.0}}]}
+    # The rigid interpolation too: the default (adaptive) ramps each node's stretch in over a band of
+    # singular values, where a last-bit difference upstream moves a Gaussian's rotation by more.
+    rigid, _ = arap_gs.deform(scene, dict(recipe, interpolation="rigid"))
+    arap_gs.save_ply(rigid, os.path.join(out, "edited_rigid.ply"))
     edited, report = arap_gs.deform(scene, recipe)
     arap_gs.save_ply(edited, os.path.join(out, "edited.ply"))
     arap_gs.save_splats(edited, os.path.join(out, "edited.spz"))

@@ -24,8 +24,11 @@ SESSION = ROOT / "tests" / "engine_path_session.py"
 CPU_WITHOUT_AVX = "Nehalem"  # SSE4.2 and POPCNT: x86-64-v2, what official Blender needs
 # Between the builds the arithmetic differs (Eigen's vector width sets the order of its sums; the
 # AVX2 build fuses multiply-adds): 1e-6 for the scene's values (measured: 1.2e-7, one float ulp),
-# 1e-5 for the render's (measured: 1.4e-6).
-SCENE_ATOL, RENDER_ATOL = 1e-6, 1e-5
+# 1e-5 for the render's (measured: 1.4e-6). The default interpolation (adaptive) ramps each node's
+# stretch in over a band of singular values, whose slope turns a last-bit difference upstream into
+# more in a few Gaussians' rotations: 1e-4 there (unit quaternions; measured 2.8e-5, about 0.003
+# degrees); the rigid interpolation's export is held to SCENE_ATOL everywhere.
+SCENE_ATOL, RENDER_ATOL, ADAPTIVE_ROTATION_ATOL = 1e-6, 1e-5, 1e-4
 # VEX/EVEX-encoded instructions (AVX, AVX2, FMA, AVX-512) name a v-prefixed mnemonic or a ymm/zmm register.
 AVX_INSTRUCTION = re.compile(r"^\s+[0-9a-f]+:\s+(v[a-z0-9]+\s|.*%[yz]mm)", re.M)
 BMI_INSTRUCTION = re.compile(r"^\s+[0-9a-f]+:\s+(andn|bextr|blsi|blsmsk|blsr|lzcnt|bzhi|mulx|pdep|pext|rorx|sarx|"
@@ -90,11 +93,13 @@ def run_session(out, engine=None, emulator=()):
     return json.loads((out / "session.json").read_text())
 
 
-def assert_same_results(a, b, scene_atol, render_atol):
-    first, second = arap_gs.load_ply(a / "edited.ply"), arap_gs.load_ply(b / "edited.ply")
-    for name in ("means", "rotations", "log_scales", "f_dc", "f_rest", "opacity"):
-        np.testing.assert_allclose(getattr(first, name), getattr(second, name), rtol=0, atol=scene_atol,
-                                   err_msg=name)
+def assert_same_results(a, b, scene_atol, render_atol, rotation_atol=ADAPTIVE_ROTATION_ATOL):
+    for export, rotations in (("edited_rigid.ply", scene_atol), ("edited.ply", max(scene_atol, rotation_atol))):
+        first, second = arap_gs.load_ply(a / export), arap_gs.load_ply(b / export)
+        for name in ("means", "rotations", "log_scales", "f_dc", "f_rest", "opacity"):
+            np.testing.assert_allclose(getattr(first, name), getattr(second, name), rtol=0,
+                                       atol=rotations if name == "rotations" else scene_atol,
+                                       err_msg=f"{export}: {name}")
     spz_a, spz_b = arap_gs.load_splats(a / "edited.spz"), arap_gs.load_splats(b / "edited.spz")
     np.testing.assert_allclose(spz_a.means, spz_b.means, rtol=0, atol=1e-3)  # SPZ's 12-bit fixed point
     np.testing.assert_allclose(np.load(a / "render.npy"), np.load(b / "render.npy"), rtol=0, atol=render_atol)
@@ -111,6 +116,30 @@ def test_both_builds_give_the_same_results(tmp_path):
         ("x86-64-v2", "x86-64-v3", "x86-64-v3")
     np.testing.assert_allclose(baseline["energy"], avx2["energy"], rtol=1e-12)
     assert_same_results(tmp_path / "baseline", tmp_path / "avx2", SCENE_ATOL, RENDER_ATOL)
+
+
+def test_both_python_3_13_builds_give_the_same_results(tmp_path):
+    """The cp313 builds (GCC 14, in the Debian 13 build root), each forced, against each other and
+    against this machine's cp311 baseline build (GCC 12)."""
+    sys.path.insert(0, str(ROOT / "scripts" / "lanes"))
+    import build_cp313
+    import roots
+    import table
+
+    problem = table.root_problem(build_cp313.BUILD_ROOT, table.load()["roots"][build_cp313.BUILD_ROOT])
+    if problem:
+        pytest.fail(problem, pytrace=False)
+    script = ("set -e; for e in baseline avx2; do mkdir /out/$e; "
+              "ARAPGS_ENGINE=$e PYTHONPATH=/src/addon:/src/tests python3 /src/tests/engine_path_session.py /out/$e; done")
+    proc = roots.run_in_root(table.root_path(build_cp313.BUILD_ROOT), ["sh", "-c", script],
+                             binds=[(str(ROOT), "/src", True), (str(tmp_path), "/out", False)],
+                             capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr[-3000:]
+    sessions = {e: json.loads((tmp_path / e / "session.json").read_text()) for e in ("baseline", "avx2")}
+    assert [sessions[e]["instruction_set"] for e in ("baseline", "avx2")] == ["x86-64-v2", "x86-64-v3"]
+    assert_same_results(tmp_path / "baseline", tmp_path / "avx2", SCENE_ATOL, RENDER_ATOL)
+    run_session(tmp_path / "cp311", "baseline")
+    assert_same_results(tmp_path / "baseline", tmp_path / "cp311", SCENE_ATOL, RENDER_ATOL)
 
 
 def test_an_unknown_or_impossible_choice_is_refused(tmp_path):
@@ -139,7 +168,9 @@ def test_a_cpu_without_avx_gets_the_baseline_and_its_results(tmp_path):
     emulated = run_session(tmp_path / "emulated", emulator=qemu())
     assert emulated["instruction_set"] == "x86-64-v2"
     native = run_session(tmp_path / "native", "baseline")
-    # The same machine code: only glibc's libm may pick other variants of exp & co. on the emulated CPU.
+    # The same machine code: only glibc's libm may pick other variants of exp & co. on the emulated CPU
+    # (measured: the rigid export and the render bit for bit but 1e-16 in 20 rotations; the adaptive
+    # export's rotations 4.1e-6).
     np.testing.assert_allclose(emulated["energy"], native["energy"], rtol=1e-12)
     assert_same_results(tmp_path / "emulated", tmp_path / "native", 1e-12, 1e-12)
     # Asked for the AVX2 build there, the engine refuses with the reason instead of dying of SIGILL.

@@ -21,8 +21,10 @@ def test_pip_install_builds_a_working_package(tmp_path):
         shutil.copy2(ROOT / f, src / f)
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
-    # Unoptimised and without the optional areas: this checks packaging, not speed, and builds fast.
-    env = dict(os.environ, ARAPGS_CMAKE_ARGS="-DARAPGS_WITH_TORCH=OFF -DARAPGS_WITH_IMAGES=OFF -DCMAKE_BUILD_TYPE=Debug",
+    # Unoptimised and without the optional areas or the AVX2 build of the engine (the baseline one then
+    # loads): this checks packaging, not speed, and builds fast.
+    env = dict(os.environ, ARAPGS_CMAKE_ARGS="-DARAPGS_WITH_TORCH=OFF -DARAPGS_WITH_IMAGES=OFF -DARAPGS_AVX2_ENGINE=OFF "
+                                             "-DCMAKE_BUILD_TYPE=Debug",
                PIP_NO_INDEX="1", PIP_DISABLE_PIP_VERSION_CHECK="1")
     env.pop("PYTHONPATH", None)
     subprocess.run([str(venv / "bin" / "pip"), "install", "--no-build-isolation", "-q", str(src)], check=True,
