@@ -19,9 +19,10 @@ endif()
 # official Blender itself needs. ARAPGS_AVX2_ENGINE builds the engine a second time
 # for x86-64-v3 (AVX2, FMA, BMI2) as _core_avx2, which arap_gs/engine_choice.py loads
 # instead where the CPU has it (docs/platforms.md).
-set(ARAPGS_ARCH "x86-64-v2" CACHE STRING "Value for -march (empty: compiler default)")
-if(ARAPGS_ARCH)
-  add_compile_options(-march=${ARAPGS_ARCH})
+# (A new name: build folders configured before keep ARAPGS_ARCH=x86-64-v3 in their cache.)
+set(ARAPGS_BASELINE_ARCH "x86-64-v2" CACHE STRING "Value for -march (empty: compiler default)")
+if(ARAPGS_BASELINE_ARCH)
+  add_compile_options(-march=${ARAPGS_BASELINE_ARCH})
 endif()
 option(ARAPGS_AVX2_ENGINE "Also build the engine for x86-64-v3 (AVX2, FMA) as _core_avx2, chosen at import" ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
