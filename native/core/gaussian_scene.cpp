@@ -81,4 +81,23 @@ void GaussianScene::check_consistent(const std::string& what) const {
   for (const auto& e : extras) expect(e.name.c_str(), e.data.size(), n * scalar_size(e.type));
 }
 
+GaussianScene with_sh_degree(const GaussianScene& scene, int degree) {
+  GaussianScene out;
+  out.allocate(scene.count, degree, scene.has_normals);
+  const size_t n = static_cast<size_t>(scene.count);
+  std::memcpy(out.means.data(), scene.means.data(), n * 3 * sizeof(float));
+  if (scene.has_normals) std::memcpy(out.normals.data(), scene.normals.data(), n * 3 * sizeof(float));
+  std::memcpy(out.f_dc.data(), scene.f_dc.data(), n * 3 * sizeof(float));
+  std::memcpy(out.opacity.data(), scene.opacity.data(), n * sizeof(float));
+  std::memcpy(out.log_scales.data(), scene.log_scales.data(), n * 3 * sizeof(float));
+  std::memcpy(out.rotations.data(), scene.rotations.data(), n * 4 * sizeof(float));
+  const size_t m_in = size_t(scene.sh_rest_per_channel()), m_out = size_t(out.sh_rest_per_channel());
+  for (size_t i = 0; i < n; ++i)
+    for (size_t c = 0; c < 3; ++c)
+      for (size_t k = 0; k < m_out; ++k)
+        out.f_rest[(i * 3 + c) * m_out + k] = k < m_in ? scene.f_rest[(i * 3 + c) * m_in + k] : 0.0f;
+  out.extras = scene.extras;
+  return out;
+}
+
 }  // namespace arapgs

@@ -73,4 +73,9 @@ struct GaussianScene {
   void check_consistent(const std::string& what) const;
 };
 
+// A copy of `scene` holding SH bands 0..`degree`: bands above it dropped, bands it lacks added as
+// zeros. Normals and extras are kept; the layout is not (the source file's f_rest properties no
+// longer match).
+GaussianScene with_sh_degree(const GaussianScene& scene, int degree);
+
 }  // namespace arapgs

@@ -59,25 +59,6 @@ std::string placement(const Placed& p) {
 
 bool is_identity(const Eigen::Matrix4d& m) { return m == Eigen::Matrix4d::Identity(); }
 
-// `scene` with SH bands up to `degree` (> its own), the added ones zero.
-GaussianScene with_sh_degree_padded(const GaussianScene& scene, int degree) {
-  GaussianScene out;
-  out.allocate(scene.count, degree, false);
-  const size_t n = size_t(scene.count);
-  std::memcpy(out.means.data(), scene.means.data(), n * 3 * sizeof(float));
-  std::memcpy(out.f_dc.data(), scene.f_dc.data(), n * 3 * sizeof(float));
-  std::memcpy(out.opacity.data(), scene.opacity.data(), n * sizeof(float));
-  std::memcpy(out.log_scales.data(), scene.log_scales.data(), n * 3 * sizeof(float));
-  std::memcpy(out.rotations.data(), scene.rotations.data(), n * 4 * sizeof(float));
-  const int m_in = scene.sh_rest_per_channel(), m_out = out.sh_rest_per_channel();
-  for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < m_out; ++k)
-        out.f_rest[(i * 3 + size_t(c)) * size_t(m_out) + size_t(k)] =
-            k < m_in ? scene.f_rest[(i * 3 + size_t(c)) * size_t(m_in) + size_t(k)] : 0.0f;
-  return out;
-}
-
 // Copies every row of `part` (the same SH degree) into `scene` from row `first` on.
 void append_rows(GaussianScene& scene, const GaussianScene& part, int64_t first) {
   const size_t f = size_t(first), n = size_t(part.count), r = size_t(3 * scene.sh_rest_per_channel());
@@ -153,7 +134,7 @@ GaussianScene read_gltf(const std::string& path, SceneReadInfo& info, DecodeBudg
     const bool alone = placed.size() == 1;
     GaussianScene& target = alone ? scene : part;
     if (p.decoded) {
-      target = p.decoded->sh_degree == degree ? std::move(*p.decoded) : with_sh_degree_padded(*p.decoded, degree);
+      target = p.decoded->sh_degree == degree ? std::move(*p.decoded) : with_sh_degree(*p.decoded, degree);
     } else {
       if (!alone) part.allocate(p.primitive.count, degree, false);
       read_splat_primitive(doc, buffers, p.primitive, target, alone ? first : 0, path);

@@ -1,7 +1,6 @@
 #include "formats/scene_file.hpp"
 
 #include <algorithm>
-#include <cstring>
 
 #include "core/errors.hpp"
 #include "formats/format_io.hpp"
@@ -10,30 +9,6 @@
 #include "io/ply_io.hpp"
 
 namespace arapgs {
-namespace {
-
-// A copy of `scene` with SH bands above `degree` dropped (extras and layout kept,
-// the layout only where it still matches).
-GaussianScene with_sh_degree(const GaussianScene& scene, int degree) {
-  GaussianScene out;
-  out.allocate(scene.count, degree, scene.has_normals);
-  const size_t n = static_cast<size_t>(scene.count);
-  std::memcpy(out.means.data(), scene.means.data(), n * 3 * sizeof(float));
-  if (scene.has_normals) std::memcpy(out.normals.data(), scene.normals.data(), n * 3 * sizeof(float));
-  std::memcpy(out.f_dc.data(), scene.f_dc.data(), n * 3 * sizeof(float));
-  std::memcpy(out.opacity.data(), scene.opacity.data(), n * sizeof(float));
-  std::memcpy(out.log_scales.data(), scene.log_scales.data(), n * 3 * sizeof(float));
-  std::memcpy(out.rotations.data(), scene.rotations.data(), n * 4 * sizeof(float));
-  const int m_in = scene.sh_rest_per_channel(), m_out = out.sh_rest_per_channel();
-  for (size_t i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < m_out; ++k)
-        out.f_rest[i * 3 * m_out + c * m_out + k] = scene.f_rest[i * 3 * m_in + c * m_in + k];
-  out.extras = scene.extras;
-  return out;  // no layout: the source file's f_rest properties no longer match
-}
-
-}  // namespace
 
 int max_sh_degree(SceneFormat format) {
   switch (format) {
