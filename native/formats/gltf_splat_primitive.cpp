@@ -55,8 +55,7 @@ bool is_splat_primitive(const json& primitive) {
   return ext != primitive.end() && ext->is_object() && ext->contains(kSplatExtension);
 }
 
-SplatPrimitive inspect_splat_primitive(const json& doc, const GltfBuffers& buffers, const json& primitive,
-                                       const std::string& where, const std::string& path) {
+SplatPrimitive splat_primitive_header(const json& primitive, const std::string& where, const std::string& path) {
   SplatPrimitive p;
   p.primitive = &primitive;
   p.where = where;
@@ -67,6 +66,12 @@ SplatPrimitive inspect_splat_primitive(const json& doc, const GltfBuffers& buffe
   const std::string ext_where = where + ".extensions." + kSplatExtension;
   p.kernel = string_value(member(ext, "kernel", path, ext_where), path, ext_where + ".kernel");
   p.color_space = string_value(member(ext, "colorSpace", path, ext_where), path, ext_where + ".colorSpace");
+  return p;
+}
+
+SplatPrimitive inspect_splat_primitive(const json& doc, const GltfBuffers& buffers, const json& primitive,
+                                       const std::string& where, const std::string& path) {
+  SplatPrimitive p = splat_primitive_header(primitive, where, path);
   const json& attributes = attributes_of(primitive, path, where);
   const int64_t position = attribute_index(attributes, kPosition, path, where, true);
   p.count = locate_accessor(doc, buffers, position, kPosition, 3, kPositionEncodings, path).count;

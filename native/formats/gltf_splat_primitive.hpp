@@ -30,6 +30,12 @@ struct SplatPrimitive {
 // Whether a primitive carries the extension.
 bool is_splat_primitive(const nlohmann::json& primitive);
 
+// What every splat primitive states, compressed or not: its mode checked (POINTS) and the
+// extension's kernel and colorSpace read; count and degree are left to the caller. Throws
+// InputError naming `path`.
+SplatPrimitive splat_primitive_header(const nlohmann::json& primitive, const std::string& where,
+                                      const std::string& path);
+
 // Checks the primitive's mode, extension properties and attributes (every accessor located,
 // every count equal, each SH degree complete). Throws InputError naming `path`.
 SplatPrimitive inspect_splat_primitive(const nlohmann::json& doc, const GltfBuffers& buffers,

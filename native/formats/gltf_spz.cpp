@@ -40,16 +40,9 @@ bool is_spz_primitive(const json& primitive) {
 SplatPrimitive decode_spz_primitive(const json& doc, const GltfBuffers& buffers, const json& primitive,
                                     const std::string& where, const std::string& path, DecodeBudget& budget,
                                     std::shared_ptr<GaussianScene>& decoded) {
-  SplatPrimitive p;
-  p.primitive = &primitive;
-  p.where = where;
-  const int64_t mode = integer_member(primitive, "mode", path, where, 0, 6, 4);
-  if (mode != kPoints)
-    fail(path, where + " has mode " + std::to_string(mode) + "; a Gaussian splat primitive must be POINTS (0)");
+  SplatPrimitive p = splat_primitive_header(primitive, where, path);
   const std::string ext_where = where + ".extensions." + kSplatExtension;
   const json& ext = splat_extension(primitive);
-  p.kernel = string_value(member(ext, "kernel", path, ext_where), path, ext_where + ".kernel");
-  p.color_space = string_value(member(ext, "colorSpace", path, ext_where), path, ext_where + ".colorSpace");
   const std::string spz_where = ext_where + ".extensions." + kSpzExtension;
   const json& spz = ext.at("extensions").at(kSpzExtension);
   const int64_t view = integer(member(spz, "bufferView", path, spz_where), path, spz_where + ".bufferView", 0,

@@ -157,6 +157,40 @@ json position_bounds(const GaussianScene& s, bool max) {
   return out;
 }
 
+// The document around one splat primitive: one scene, one node, one mesh, one buffer (the .bin or
+// the GLB's BIN chunk). `spz_view` >= 0 names the buffer view of an SPZ-compressed primitive.
+std::string splat_document(json attributes, json accessors, json views, size_t bin_bytes, const std::string& bin_uri,
+                           int spz_view) {
+  json buffer = {{"byteLength", bin_bytes}};
+  if (!bin_uri.empty()) buffer["uri"] = bin_uri;
+  json splat = {{"kernel", "ellipse"},
+                {"colorSpace", "srgb_rec709_display"},
+                {"projection", "perspective"},
+                {"sortingMethod", "cameraDistance"}};
+  json used = {kSplatExtension};
+  if (spz_view >= 0) {
+    splat["extensions"] = {{kSpzExtension, {{"bufferView", spz_view}}}};
+    used.push_back(kSpzExtension);
+  }
+  json doc = {
+      {"asset", {{"version", "2.0"}, {"generator", "ARAP-GS"}}},
+      {"extensionsUsed", used},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"mesh", 0}}}},
+      {"meshes",
+       {{{"primitives",
+          {{{"attributes", std::move(attributes)},
+            {"mode", kPoints},
+            {"extensions", {{kSplatExtension, std::move(splat)}}}}}}}}},
+      {"buffers", {buffer}},
+      {"bufferViews", std::move(views)},
+      {"accessors", std::move(accessors)},
+  };
+  if (spz_view >= 0) doc["extensionsRequired"] = {kSpzExtension};  // no uncompressed fallback: a reader must decode it
+  return doc.dump();
+}
+
 std::string document(const GaussianScene& s, const std::vector<Segment>& segments, const std::string& bin_uri,
                      size_t bin_bytes) {
   json views = json::array(), accessors = json::array(), attributes = json::object();
@@ -174,29 +208,7 @@ std::string document(const GaussianScene& s, const std::vector<Segment>& segment
     attributes[seg.semantic] = i;
     offset += padded4(seg.bytes);
   }
-  json buffer = {{"byteLength", bin_bytes}};
-  if (!bin_uri.empty()) buffer["uri"] = bin_uri;
-  const json doc = {
-      {"asset", {{"version", "2.0"}, {"generator", "ARAP-GS"}}},
-      {"extensionsUsed", {kSplatExtension}},
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes", {{{"mesh", 0}}}},
-      {"meshes",
-       {{{"primitives",
-          {{{"attributes", attributes},
-            {"mode", kPoints},
-            {"extensions",
-             {{kSplatExtension,
-               {{"kernel", "ellipse"},
-                {"colorSpace", "srgb_rec709_display"},
-                {"projection", "perspective"},
-                {"sortingMethod", "cameraDistance"}}}}}}}}}}},
-      {"buffers", {buffer}},
-      {"bufferViews", views},
-      {"accessors", accessors},
-  };
-  return doc.dump();
+  return splat_document(std::move(attributes), std::move(accessors), std::move(views), bin_bytes, bin_uri, -1);
 }
 
 // The document of an SPZ-compressed primitive: accessors that describe the decoded attributes
@@ -216,31 +228,8 @@ std::string spz_document(const GaussianScene& s, const std::string& bin_uri, siz
   add(sh_attribute(0, 0), "VEC3");
   for (int l = 1; l <= s.sh_degree; ++l)
     for (int c = 0; c < 2 * l + 1; ++c) add(sh_attribute(l, c), "VEC3");
-  json buffer = {{"byteLength", blob_bytes}};
-  if (!bin_uri.empty()) buffer["uri"] = bin_uri;
-  const json doc = {
-      {"asset", {{"version", "2.0"}, {"generator", "ARAP-GS"}}},
-      {"extensionsUsed", {kSplatExtension, kSpzExtension}},
-      {"extensionsRequired", {kSpzExtension}},  // no uncompressed fallback: a reader must decode it
-      {"scene", 0},
-      {"scenes", {{{"nodes", {0}}}}},
-      {"nodes", {{{"mesh", 0}}}},
-      {"meshes",
-       {{{"primitives",
-          {{{"attributes", attributes},
-            {"mode", kPoints},
-            {"extensions",
-             {{kSplatExtension,
-               {{"kernel", "ellipse"},
-                {"colorSpace", "srgb_rec709_display"},
-                {"projection", "perspective"},
-                {"sortingMethod", "cameraDistance"},
-                {"extensions", {{kSpzExtension, {{"bufferView", 0}}}}}}}}}}}}}}},
-      {"buffers", {buffer}},
-      {"bufferViews", {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", blob_bytes}}}},
-      {"accessors", accessors},
-  };
-  return doc.dump();
+  json views = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", blob_bytes}}};
+  return splat_document(std::move(attributes), std::move(accessors), std::move(views), blob_bytes, bin_uri, 0);
 }
 
 void check_writable(const GaussianScene& s, const std::string& path) {
